@@ -1,0 +1,93 @@
+//! Atomic file writes: temp file in the same directory, then rename.
+
+use std::ffi::OsString;
+use std::fs::File;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use crate::RecordError;
+
+/// The temporary file used while `path` is being written: `<path>.tmp` in the same directory
+/// (so the final rename never crosses file systems).
+pub fn temp_path(path: &Path) -> PathBuf {
+    let mut name: OsString = path.as_os_str().to_owned();
+    name.push(".tmp");
+    PathBuf::from(name)
+}
+
+pub(crate) fn io_err(path: &Path, action: &'static str, source: std::io::Error) -> RecordError {
+    RecordError::Io {
+        path: path.to_path_buf(),
+        action,
+        source,
+    }
+}
+
+/// A temporary file that becomes `dest` on [`TempFile::commit`] and is removed when dropped
+/// uncommitted.
+#[derive(Debug)]
+pub(crate) struct TempFile {
+    pub(crate) tmp: PathBuf,
+    pub(crate) dest: PathBuf,
+    committed: bool,
+}
+
+impl TempFile {
+    /// Creates (truncates) `<dest>.tmp` and returns the guard and the open file.
+    pub(crate) fn create(dest: &Path) -> Result<(TempFile, File), RecordError> {
+        let tmp = temp_path(dest);
+        let file = File::create(&tmp).map_err(|e| io_err(&tmp, "create", e))?;
+        Ok((
+            TempFile {
+                tmp,
+                dest: dest.to_path_buf(),
+                committed: false,
+            },
+            file,
+        ))
+    }
+
+    /// Syncs `file` to disk, closes it and renames the temporary file to the destination.
+    pub(crate) fn commit(&mut self, file: File) -> Result<(), RecordError> {
+        file.sync_all().map_err(|e| io_err(&self.tmp, "sync", e))?;
+        drop(file);
+        std::fs::rename(&self.tmp, &self.dest)
+            .map_err(|e| io_err(&self.dest, "rename temporary file to", e))?;
+        self.committed = true;
+        Ok(())
+    }
+}
+
+impl Drop for TempFile {
+    fn drop(&mut self) {
+        if !self.committed {
+            let _ = std::fs::remove_file(&self.tmp);
+        }
+    }
+}
+
+/// Writes `bytes` to `path` atomically: to `<path>.tmp` first, synced, then renamed over
+/// `path`. Readers see either the old file or the complete new one, never a partial one.
+pub fn write_atomic(path: impl AsRef<Path>, bytes: &[u8]) -> Result<(), RecordError> {
+    let path = path.as_ref();
+    let (mut guard, mut file) = TempFile::create(path)?;
+    file.write_all(bytes)
+        .map_err(|e| io_err(&guard.tmp, "write", e))?;
+    guard.commit(file)
+}
+
+/// Writes `value` to `path` as pretty-printed JSON with a trailing newline, atomically (see
+/// [`write_atomic`]). Object keys keep the order of the `Value` (sorted, unless serde_json's
+/// `preserve_order` feature is enabled somewhere in the build).
+pub fn write_json_atomic(
+    path: impl AsRef<Path>,
+    value: &serde_json::Value,
+) -> Result<(), RecordError> {
+    let path = path.as_ref();
+    let mut bytes = serde_json::to_vec_pretty(value).map_err(|source| RecordError::Json {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    bytes.push(b'\n');
+    write_atomic(path, &bytes)
+}
