@@ -1,0 +1,264 @@
+//! The gangway PLC (thesis ch. 7): a fixed-cycle scan that samples the MRU and the joint
+//! encoders, computes where the tip goes, and sets the actuator set points with feed-forward on
+//! the tip velocity and PID feedback on the tip error.
+//!
+//! One scan (thesis §7.3, steps 1-5, with full rotations instead of the thesis's mixed small-
+//! angle forms, `docs/model.md` §Control):
+//!
+//! 1. lever arm r = tip − C in vessel axes from the measured joints (eq. 8.1-8.2 generalised);
+//! 2. tip position `p = (C − E) + η_t + R_GV·r` and the vessel-induced tip velocity
+//!    `v = η̇_t + ω × R_GV·r` (eq. 8.3-8.6, derived consistently from one pose);
+//! 3. error `ε = p − p_ref` and `v` rotated into the walkway frame with the full walkway
+//!    orientation `R_GW = R_GV·Rz(ψ)·Ry(−θ)` (eq. 8.7-8.8);
+//! 4. per axis the wanted walkway tip velocity `−v_w + PID(ε_w)`, converted to joint rates by
+//!    the walkway Jacobian (telescope: 1; luff: L_L; slew: horizontal radius) and, for luffing,
+//!    to cylinder speed with the perpendicular arm (the ratio f = L_c/L_L, eq. 8.9-8.13);
+//! 5. set points: luffing through the exact inverse of the valve's flow characteristic
+//!    (replacing eq. 8.16-8.19), telescoping and slewing as a fraction of full speed; feedback
+//!    set point = total − feed-forward; total saturated at ±100 %.
+//!
+//! The reference point is locked when AMC switches on (App. B "FixAmcRef").
+
+pub mod pid;
+
+use crate::mechanics::{rot_y, rot_z, MechParams};
+use crate::motion::Pose;
+use crate::table::MonotoneTable;
+use nalgebra::Vector3;
+pub use pid::{PidGains, PidState};
+use serde::{Deserialize, Serialize};
+
+/// The PLC's copy of the luffing valve data sheet: set point → flow at nominal pressure drop.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ValveMap {
+    /// Positive set points (P→A, extending): set point fraction → flow fraction.
+    pub extend: MonotoneTable,
+    /// Negative set points (A→T, retracting): |set point| → flow fraction.
+    pub retract: MonotoneTable,
+    /// Flow at 100 % set point extending [m³/s].
+    pub q_nom_extend: f64,
+    /// Flow at 100 % set point retracting [m³/s].
+    pub q_nom_retract: f64,
+}
+
+fn inverse_extrapolated(t: &MonotoneTable, f: f64) -> f64 {
+    let (xs, ys) = (t.xs(), t.ys());
+    let n = xs.len();
+    if f > ys[n - 1] {
+        let slope = (xs[n - 1] - xs[n - 2]) / (ys[n - 1] - ys[n - 2]);
+        xs[n - 1] + (f - ys[n - 1]) * slope
+    } else {
+        t.inverse(f)
+    }
+}
+
+impl ValveMap {
+    /// Set point [-] that passes cap-side flow `q` [m³/s] (positive extending), by the exact
+    /// inverse of the characteristic; beyond 100 % the last segment is extrapolated so that the
+    /// demand stays visible before saturation.
+    pub fn setpoint(&self, q: f64) -> f64 {
+        if q >= 0.0 {
+            inverse_extrapolated(&self.extend, q / self.q_nom_extend)
+        } else {
+            -inverse_extrapolated(&self.retract, -q / self.q_nom_retract)
+        }
+    }
+
+    /// Cap-side flow [m³/s] at set point `u` [-] (the forward characteristic).
+    pub fn flow(&self, u: f64) -> f64 {
+        if u >= 0.0 {
+            self.extend.eval(u.min(1.0)) * self.q_nom_extend
+        } else {
+            -self.retract.eval((-u).min(1.0)) * self.q_nom_retract
+        }
+    }
+}
+
+/// PLC parameters (SI).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PlcParams {
+    /// Scan period in simulation steps.
+    pub scan_steps: u32,
+    /// Scans between sampling the inputs and applying the outputs (0 or 1).
+    pub latency_scans: u32,
+    /// Point whose motion the MRU signals describe ("vessel COG"), vessel coordinates [m].
+    pub mru_point: [f64; 3],
+    /// Equipment point (slew axis ∩ USB), vessel coordinates [m].
+    pub equipment_point: [f64; 3],
+    /// Whether AMC is enabled.
+    pub amc_enabled: bool,
+    /// Time AMC switches on and the reference point locks [s].
+    pub amc_on_time: f64,
+    /// Luffing PID (walkway z).
+    pub luff: PidGains,
+    /// Telescoping PID (walkway x).
+    pub tls: PidGains,
+    /// Slewing PID (walkway y).
+    pub slew: PidGains,
+    /// Luffing valve characteristic.
+    pub luff_valve: ValveMap,
+    /// Cap-side area of the luffing cylinders [m²].
+    pub cap_area: f64,
+    /// Telescoping speed at 100 % set point [m/s].
+    pub tls_max_speed: f64,
+    /// Slewing speed at 100 % set point [rad/s].
+    pub slew_max_speed: f64,
+    /// Whether slewing is compensated (3-D); otherwise its set point stays 0.
+    pub slew_active: bool,
+    /// Luffing working limits [rad]: no set point drives beyond them.
+    pub luff_limits: [f64; 2],
+    /// Telescoping working limits [m].
+    pub tls_limits: [f64; 2],
+    /// Slewing working limits [rad].
+    pub slew_limits: [f64; 2],
+    /// Gangway mode for the log (1 PTM, 2 CHM).
+    pub gangway_mode: u8,
+}
+
+/// What the PLC reads at a scan.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PlcInputs {
+    /// Time [s].
+    pub t: f64,
+    /// MRU signals: motion of the MRU point.
+    pub mru: Pose,
+    /// Luffing angle from the cylinder position sensors [rad].
+    pub luff: f64,
+    /// Telescoping stroke from the drum encoder [m].
+    pub tls: f64,
+    /// Slewing angle from the slew encoder [rad].
+    pub slew: f64,
+}
+
+/// Set points [-], ±1 = ±100 %.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct SetPoints {
+    /// Luffing (positive = luff up).
+    pub luff: f64,
+    /// Telescoping (positive = extend).
+    pub tls: f64,
+    /// Slewing (positive = counter-clockwise).
+    pub slew: f64,
+}
+
+/// The PLC's own variables at its last scan (thesis App. B), SI.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct PlcLog {
+    /// AMC active.
+    pub amc_active: bool,
+    /// Reference point locked.
+    pub ref_locked: bool,
+    /// Reference point in G [m].
+    pub ref_point: [f64; 3],
+    /// Tip position estimate in G [m].
+    pub tip: [f64; 3],
+    /// Global error ε [m].
+    pub err_global: [f64; 3],
+    /// Walkway error ε_w [m].
+    pub err_walkway: [f64; 3],
+    /// Vessel-induced tip velocity in walkway axes [m/s].
+    pub vel_walkway: [f64; 3],
+    /// Required joint positions (stroke [m], slew [rad], luff [rad]).
+    pub comp_req: [f64; 3],
+    /// Required cylinder pin-to-pin length [m].
+    pub cyl_req: f64,
+    /// Measured cylinder pin-to-pin length [m].
+    pub cyl_length: f64,
+    /// Feed-forward set points.
+    pub ffwd: SetPoints,
+    /// Feedback set points.
+    pub fbck: SetPoints,
+    /// Total (saturated) set points.
+    pub total: SetPoints,
+}
+
+/// PLC memory.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct PlcState {
+    /// Locked reference point in G [m].
+    pub ref_point: Option<[f64; 3]>,
+    /// PID memories (luff, tls, slew).
+    pub pid: [PidState; 3],
+    /// Saturation sign of the last scan per axis (luff, tls, slew).
+    pub last_sat: [f64; 3],
+    /// Variables of the last scan.
+    pub log: PlcLog,
+}
+
+/// Runs one PLC scan of period `dt_scan` [s]; returns the set points it computes.
+pub fn scan(p: &PlcParams, mech: &MechParams, inp: &PlcInputs, st: &mut PlcState, dt_scan: f64) -> SetPoints {
+    let r_c = Vector3::from(p.mru_point);
+    let r_e = Vector3::from(p.equipment_point);
+    let rz = rot_z(inp.slew);
+    let tip_s = mech.tip_s(inp.luff, inp.tls);
+    let tip_v = r_e + rz * tip_s;
+    let tip_g = inp.mru.point(&tip_v, &r_c, &r_e);
+    let v_ind = inp.mru.point_velocity(&tip_v, &r_c);
+    if st.ref_point.is_none() && inp.t >= p.amc_on_time - 1e-12 {
+        st.ref_point = Some([tip_g.x, tip_g.y, tip_g.z]);
+    }
+    let amc = p.amc_enabled && st.ref_point.is_some();
+    let eps = st.ref_point.map(|r| tip_g - Vector3::from(r)).unwrap_or_else(Vector3::zeros);
+    let r_gw = inp.mru.rotation() * rz * rot_y(-inp.luff);
+    let e_w = r_gw.transpose() * eps;
+    let v_w = r_gw.transpose() * v_ind;
+    let len = mech.tip_length(inp.tls);
+    let radius = (tip_s.x * tip_s.x + tip_s.y * tip_s.y).sqrt().max(1.0);
+    let geo = mech.geometry.at(inp.luff);
+
+    let mut log = PlcLog {
+        amc_active: amc,
+        ref_locked: st.ref_point.is_some(),
+        ref_point: st.ref_point.unwrap_or([tip_g.x, tip_g.y, tip_g.z]),
+        tip: [tip_g.x, tip_g.y, tip_g.z],
+        err_global: [eps.x, eps.y, eps.z],
+        err_walkway: [e_w.x, e_w.y, e_w.z],
+        vel_walkway: [v_w.x, v_w.y, v_w.z],
+        cyl_length: geo.k,
+        ..Default::default()
+    };
+    let theta_req = inp.luff - e_w.z / len;
+    log.comp_req = [inp.tls - e_w.x, inp.slew - e_w.y / radius, theta_req];
+    log.cyl_req = mech.geometry.at(theta_req).k;
+
+    let mut out = SetPoints::default();
+    if amc {
+        // walkway z → luffing
+        let fb_z = p.luff.update(&mut st.pid[0], e_w.z, dt_scan, st.last_sat[0]);
+        let to_flow = |vz: f64| p.cap_area * geo.arm * vz / len;
+        let s_ff = p.luff_valve.setpoint(to_flow(-v_w.z));
+        let s_tot = p.luff_valve.setpoint(to_flow(-v_w.z + fb_z));
+        log.ffwd.luff = s_ff;
+        log.fbck.luff = s_tot - s_ff;
+        out.luff = s_tot;
+        // walkway x → telescoping
+        let fb_x = p.tls.update(&mut st.pid[1], e_w.x, dt_scan, st.last_sat[1]);
+        log.ffwd.tls = -v_w.x / p.tls_max_speed;
+        log.fbck.tls = fb_x / p.tls_max_speed;
+        out.tls = log.ffwd.tls + log.fbck.tls;
+        // walkway y → slewing
+        if p.slew_active {
+            let fb_y = p.slew.update(&mut st.pid[2], e_w.y, dt_scan, st.last_sat[2]);
+            log.ffwd.slew = -v_w.y / radius / p.slew_max_speed;
+            log.fbck.slew = fb_y / radius / p.slew_max_speed;
+            out.slew = log.ffwd.slew + log.fbck.slew;
+        }
+    }
+    let sat = |v: f64| if v > 1.0 { 1.0 } else if v < -1.0 { -1.0 } else { 0.0 };
+    st.last_sat = [sat(out.luff), sat(out.tls), sat(out.slew)];
+    out.luff = limit(out.luff.clamp(-1.0, 1.0), inp.luff, p.luff_limits);
+    out.tls = limit(out.tls.clamp(-1.0, 1.0), inp.tls, p.tls_limits);
+    out.slew = limit(out.slew.clamp(-1.0, 1.0), inp.slew, p.slew_limits);
+    log.total = out;
+    st.log = log;
+    out
+}
+
+/// Zeroes a set point that would drive `pos` further beyond its working limits.
+fn limit(u: f64, pos: f64, lim: [f64; 2]) -> f64 {
+    if (pos >= lim[1] && u > 0.0) || (pos <= lim[0] && u < 0.0) {
+        0.0
+    } else {
+        u
+    }
+}

@@ -1,0 +1,85 @@
+//! Everything that changes while stepping: the state vector, the integrator's memory, the PLC's
+//! memory and held outputs, the telescoping drive's delay line, and scratch space.
+//! `Data` is `Clone`: a clone is a complete snapshot, and a run continued from it is
+//! bit-identical to the uninterrupted run.
+
+use crate::control::{PlcState, SetPoints};
+use crate::hydraulics::HydScratch;
+use crate::mechanics::MechWork;
+use crate::model::Model;
+use crate::solver::SolverState;
+
+/// Running energy and mass audit (trapezoidal integrals over recorded instants).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Audit {
+    /// Time of the last update [s].
+    pub t: f64,
+    /// Whether `t` and the last powers are valid.
+    pub primed: bool,
+    /// Last (pump, accumulator, losses, work, tank outflow) rates.
+    pub last: [f64; 5],
+    /// Energy delivered by the pump [J].
+    pub pump: f64,
+    /// Energy delivered by the accumulators [J].
+    pub accumulator: f64,
+    /// Energy dissipated in restrictions [J].
+    pub losses: f64,
+    /// Work done on the cylinder pistons [J].
+    pub work: f64,
+    /// Mass drawn from the tank [kg].
+    pub tank_mass: f64,
+}
+
+/// The mutable simulation data.
+#[derive(Clone, Debug)]
+pub struct Data {
+    /// Step counter n; `time = n·dt`.
+    pub step: u64,
+    /// Simulation time [s].
+    pub time: f64,
+    /// Continuous state.
+    pub x: Vec<f64>,
+    /// Integrator memory.
+    pub solver: SolverState,
+    /// PLC memory.
+    pub plc: PlcState,
+    /// Set points waiting for the output latency, oldest first.
+    pub pending: Vec<SetPoints>,
+    /// Set points applied to the plant now.
+    pub applied: SetPoints,
+    /// Delay line of the drum speed command [m/s].
+    pub tls_delay: Vec<f64>,
+    /// Write position in `tls_delay`.
+    pub tls_delay_pos: usize,
+    /// Drum payout speed now [m/s].
+    pub drum_speed: f64,
+    /// Drum encoder calibration: reading = payout + offset [m].
+    pub tls_encoder_offset: f64,
+    /// Whether AMC is suppressed (settling phase).
+    pub settling: bool,
+    /// Energy and mass audit.
+    pub audit: Audit,
+    /// Fluid mass in the circuit at t = 0 [kg].
+    pub mass0: f64,
+    /// Stored elastic fluid energy at t = 0 [J].
+    pub stored0: f64,
+    pub(crate) hyd: HydScratch,
+    pub(crate) mech: MechWork,
+    pub(crate) dx: Vec<f64>,
+}
+
+impl Data {
+    /// A complete copy of the state (snapshot).
+    pub fn snapshot(&self) -> Data {
+        self.clone()
+    }
+
+    /// Restores a snapshot taken from a run of the same model.
+    pub fn restore(&mut self, m: &Model, snap: &Data) -> crate::Result<()> {
+        if snap.x.len() != m.n_states {
+            return Err(crate::Error::InvalidInput { signal: "snapshot".into(), reason: format!("has {} states, the model {}", snap.x.len(), m.n_states) });
+        }
+        *self = snap.clone();
+        Ok(())
+    }
+}

@@ -1,0 +1,63 @@
+//! Pressure compensator (thesis §5.2.6, fig. 6.18): a normally open 2-way valve whose area
+//! closes as the control pressure difference `p_X − p_Y` rises above its spring setting.
+//! Placed upstream of a metering edge with X = edge inlet and Y = edge outlet it holds the edge's
+//! pressure drop at the setting (meter-in); downstream of an edge with X = edge inlet, Y = edge
+//! outlet it does the same for an overrunning load (meter-out).
+
+use super::orifice::smoothstep;
+use serde::{Deserialize, Serialize};
+
+/// A 2-way normally-open pressure compensator from node `a` to node `b`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Compensator {
+    /// Element name.
+    pub name: String,
+    /// Inlet node index.
+    pub a: usize,
+    /// Outlet node index.
+    pub b: usize,
+    /// Control node X (pressure that closes the valve).
+    pub x: usize,
+    /// Control node Y (pressure that, with the spring, opens it).
+    pub y: usize,
+    /// Fully open area [m²].
+    pub area_max: f64,
+    /// Area when fully closed [m²].
+    pub area_leak: f64,
+    /// Spring setting: `p_X − p_Y` where closing starts [Pa] (thesis: 25 bar).
+    pub p_set: f64,
+    /// Regulation range (static error): closed at `p_set + p_reg` [Pa].
+    pub p_reg: f64,
+}
+
+impl Compensator {
+    /// Open area [m²] for the control pressure difference `p_xy = p_X − p_Y` [Pa].
+    #[inline]
+    pub fn area(&self, p_xy: f64) -> f64 {
+        self.area_max - (self.area_max - self.area_leak) * smoothstep((p_xy - self.p_set) / self.p_reg)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn open_below_setting_closed_above_range() {
+        let c = Compensator {
+            name: "c".into(),
+            a: 0,
+            b: 1,
+            x: 1,
+            y: 2,
+            area_max: 1e-3,
+            area_leak: 1e-9,
+            p_set: 25e5,
+            p_reg: 2e5,
+        };
+        assert_eq!(c.area(10e5), 1e-3);
+        assert!((c.area(27e5) - 1e-9).abs() < 1e-18);
+        let mid = c.area(26e5);
+        assert!(mid < 1e-3 && mid > 1e-9);
+    }
+}

@@ -1,0 +1,87 @@
+//! 4/3 proportional directional valve (thesis §5.2.3): four metering edges P→A, P→B, A→T, B→T
+//! driven by one spool. Each edge has its own data-sheet characteristic: open-area fraction vs
+//! spool position, equal to the flow fraction at nominal pressure drop (thesis fig. 6.7, four
+//! curves). A positive spool opens P→A and B→T, a negative spool P→B and A→T
+//! (thesis eqs. 6.12-6.15).
+//!
+//! The spool follows its command through a second-order lag
+//! `ẍ = ω_n²(u − x) − 2ζω_n·ẋ` (`../shared/docs/hydraulics.md` §6; the thesis ignores spool
+//! dynamics), with the command saturated at ±1.
+
+use crate::table::MonotoneTable;
+use serde::{Deserialize, Serialize};
+
+/// One metering edge.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Edge {
+    /// Upstream node index (for positive flow).
+    pub from: usize,
+    /// Downstream node index.
+    pub to: usize,
+    /// Area at full spool opening [m²].
+    pub area_max: f64,
+    /// Characteristic: |spool| fraction [0, 1] → area fraction [0, 1].
+    pub characteristic: MonotoneTable,
+    /// Closed-edge leakage area [m²].
+    pub area_leak: f64,
+}
+
+/// The four metering edges of a 4/3 valve.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum EdgeKind {
+    /// P→A, opened by a positive spool.
+    PA,
+    /// P→B, opened by a negative spool.
+    PB,
+    /// A→T, opened by a negative spool.
+    AT,
+    /// B→T, opened by a positive spool.
+    BT,
+}
+
+impl EdgeKind {
+    /// Index 0..4 (PA, PB, AT, BT).
+    pub fn index(self) -> usize {
+        self as usize
+    }
+
+    /// +1 if a positive spool opens the edge, −1 otherwise.
+    pub fn sign(self) -> f64 {
+        match self {
+            EdgeKind::PA | EdgeKind::BT => 1.0,
+            EdgeKind::PB | EdgeKind::AT => -1.0,
+        }
+    }
+}
+
+/// A 4/3 proportional valve with its spool.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Valve43 {
+    /// Element name.
+    pub name: String,
+    /// Edges present (an absent edge is blocked).
+    pub edges: Vec<(EdgeKind, Edge)>,
+    /// Spool natural frequency ω_n [rad/s].
+    pub omega_n: f64,
+    /// Spool damping ratio ζ [-].
+    pub zeta: f64,
+    /// Index of the command (set point) this valve follows.
+    pub command: usize,
+}
+
+impl Valve43 {
+    /// Open area [m²] of edge `e` at spool position `x` (fraction, ±1 = fully open).
+    #[inline]
+    pub fn edge_area(kind: EdgeKind, e: &Edge, x: f64) -> f64 {
+        let s = kind.sign() * x;
+        let frac = if s > 0.0 { e.characteristic.eval(s.min(1.0)) } else { 0.0 };
+        e.area_leak + frac * (e.area_max - e.area_leak)
+    }
+
+    /// Spool acceleration [1/s²] for position `x`, velocity `v` and command `u` [-].
+    #[inline]
+    pub fn spool_accel(&self, x: f64, v: f64, u: f64) -> f64 {
+        let u = u.clamp(-1.0, 1.0);
+        self.omega_n * self.omega_n * (u - x) - 2.0 * self.zeta * self.omega_n * v
+    }
+}
