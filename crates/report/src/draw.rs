@@ -227,8 +227,9 @@ impl Figure {
 
         let x_span = x1 - x0;
         let y_span = y1 - y0;
-        let fx = move |v: &f64| format_tick(*v, x_span);
-        let fy = move |v: &f64| format_tick(*v, y_span);
+        let (x_mag, y_mag) = (x0.abs().max(x1.abs()), y0.abs().max(y1.abs()));
+        let fx = move |v: &f64| format_tick(*v, x_span, x_mag);
+        let fy = move |v: &f64| format_tick(*v, y_span, y_mag);
         let grey = RGBColor(80, 80, 80);
         let mut mesh = chart.configure_mesh();
         mesh.light_line_style(RGBColor(242, 242, 242))
@@ -259,6 +260,11 @@ impl Figure {
         for (k, line) in panel.lines.iter().enumerate().rev() {
             let color = PALETTE[k % PALETTE.len()];
             for seg in &line.segments {
+                if let [p] = seg.as_slice() {
+                    // An isolated sample (NaN on both sides, or a one-row log) as a dot.
+                    chart.draw_series(std::iter::once(Circle::new(*p, 2, color.filled())))?;
+                    continue;
+                }
                 if self.brush {
                     // plotters' bitmap backend polygonises wide lines with miter joins that
                     // spike out of the plot on noisy data; a 2x2 px brush of 1 px lines
@@ -427,24 +433,43 @@ fn envelope(seg: &[(f64, f64)], (x0, x1): (f64, f64), columns: usize) -> Vec<(f6
     out
 }
 
-/// Tick label: enough decimals for the axis span (about 4 significant digits of the span),
-/// trailing zeros removed, a typographic minus, never `-0`.
-fn format_tick(v: f64, span: f64) -> String {
-    let decimals = if span > 0.0 && span.is_finite() {
-        (3 - span.log10().floor() as i32).clamp(0, 12) as usize
+/// Tick label for value `v` on an axis spanning `span` whose largest magnitude is `mag`:
+/// enough decimals for about 4 significant digits of the span, trailing zeros removed, a
+/// typographic minus, never `-0`. Very large (≥ 10⁶) or very small (< 10⁻⁴) magnitudes use
+/// an exponent (`2.5e13`) so labels stay short.
+fn format_tick(v: f64, span: f64, mag: f64) -> String {
+    let span_exp = if span > 0.0 && span.is_finite() {
+        span.log10().floor() as i32
     } else {
-        3
+        -3
     };
-    let mut s = format!("{v:.decimals$}");
-    if s.contains('.') {
-        let trimmed = s.trim_end_matches('0').trim_end_matches('.').len();
-        s.truncate(trimmed);
-    }
+    let use_exp = mag.is_finite() && mag > 0.0 && !(1e-4..1e6).contains(&mag);
+    let mut s = if use_exp {
+        let e = mag.log10().floor() as i32;
+        let decimals = (e - span_exp + 1).clamp(0, 12) as usize;
+        let m = trim_zeros(format!("{:.decimals$}", v / 10f64.powi(e)));
+        if m == "0" || m == "-0" {
+            "0".to_string()
+        } else {
+            format!("{m}e{e}")
+        }
+    } else {
+        let decimals = (3 - span_exp).clamp(0, 12) as usize;
+        trim_zeros(format!("{v:.decimals$}"))
+    };
     if s == "-0" {
         s = "0".into();
     }
     if let Some(rest) = s.strip_prefix('-') {
         s = format!("\u{2212}{rest}");
+    }
+    s
+}
+
+fn trim_zeros(mut s: String) -> String {
+    if s.contains('.') {
+        let trimmed = s.trim_end_matches('0').trim_end_matches('.').len();
+        s.truncate(trimmed);
     }
     s
 }
@@ -455,13 +480,18 @@ mod tests {
 
     #[test]
     fn ticks() {
-        assert_eq!(format_tick(2.5, 18.0), "2.5");
-        assert_eq!(format_tick(10.0, 18.0), "10");
-        assert_eq!(format_tick(-5.0, 18.0), "\u{2212}5");
-        assert_eq!(format_tick(-1e-17, 18.0), "0");
-        assert_eq!(format_tick(0.004, 0.02), "0.004");
-        assert_eq!(format_tick(250.0, 200.0), "250");
-        assert_eq!(format_tick(0.30000000000000004, 1.0), "0.3");
+        assert_eq!(format_tick(2.5, 18.0, 9.9), "2.5");
+        assert_eq!(format_tick(10.0, 18.0, 9.9), "10");
+        assert_eq!(format_tick(-5.0, 18.0, 9.9), "\u{2212}5");
+        assert_eq!(format_tick(-1e-17, 18.0, 9.9), "0");
+        assert_eq!(format_tick(0.004, 0.02, 0.01), "0.004");
+        assert_eq!(format_tick(0.00012, 0.0003, 0.0003), "0.00012");
+        assert_eq!(format_tick(250.0, 200.0, 260.0), "250");
+        assert_eq!(format_tick(0.30000000000000004, 1.0, 1.0), "0.3");
+        assert_eq!(format_tick(-2.5e13, 6e13, 3e13), "\u{2212}2.5e13");
+        assert_eq!(format_tick(0.0, 6e13, 3e13), "0");
+        assert_eq!(format_tick(5e-10, 2e-9, 1e-9), "0.5e-9");
+        assert_eq!(format_tick(1_500_000.0, 1e6, 2e6), "1.5e6");
     }
 
     #[test]

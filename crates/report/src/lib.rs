@@ -17,16 +17,16 @@ use std::path::{Path, PathBuf};
 pub use gw_record::Table;
 pub use views::standard_views;
 
-/// Width of every figure [px].
+/// Width of every figure (px).
 pub const FIGURE_WIDTH: u32 = 1400;
-/// Height of one panel [px].
+/// Height of one panel (px).
 pub const PANEL_HEIGHT: u32 = 300;
-/// Height of the figure title band [px].
+/// Extra figure height for the title band and the bottom time axis (px).
 pub const TITLE_HEIGHT: u32 = 80;
 /// A trace with more points than this is reduced to a min/max envelope per pixel column
 /// before drawing (peaks survive).
 pub const MAX_POINTS_PER_TRACE: usize = 4000;
-/// Name of the x-axis channel (time [s]).
+/// Name of the x-axis channel (time, s).
 pub const TIME_CHANNEL: &str = "time";
 
 /// One line in a panel: a channel of the table, optionally scaled and relabelled.
