@@ -110,6 +110,10 @@ fn wrms(d: &[f64], y: &[f64], atol: &[f64], rtol: f64) -> (f64, usize) {
 }
 
 /// One implicit solve `y − c − γh·f(t1, y) = 0` starting from `y` (predictor in place).
+///
+/// First a modified Newton iteration with the stored factorisation; if it does not contract,
+/// a full Newton iteration (Jacobian at every iterate) with a backtracking line search on the
+/// residual, which handles the strongly nonlinear opening of check valves and compensators.
 #[allow(clippy::too_many_arguments)]
 fn newton(
     f: &mut dyn FnMut(f64, &[f64], &mut [f64]),
@@ -122,66 +126,104 @@ fn newton(
     opt: &NewtonOptions,
 ) -> Result<(), SolveFailure> {
     let n = y.len();
-    let mut attempts = 0;
     let y0: Vec<f64> = y.to_vec();
-    loop {
-        if st.lu.is_none() || st.lu_gamma_h != gh {
-            if !st.jac_fresh || st.lu.is_none() {
-                jacobian(f, t1, y, st, atol);
-            }
-            let mut a = -st.jac.clone() * gh;
-            for i in 0..n {
-                a[(i, i)] += 1.0;
-            }
-            st.lu = Some(a.lu());
-            st.lu_gamma_h = gh;
+    // 1: modified Newton with the stored iteration matrix
+    if st.lu.is_none() || st.lu_gamma_h != gh {
+        if !st.jac_fresh || st.lu.is_none() {
+            jacobian(f, t1, y, st, atol);
         }
-        let mut prev = f64::INFINITY;
-        let mut last = SolveFailure { state: 0, residual: f64::INFINITY, non_finite: false };
-        let mut ok = false;
-        for _ in 0..opt.max_iter {
-            f(t1, y, &mut st.f1);
-            st.stats.rhs_evals += 1;
-            st.stats.newton_iters += 1;
-            for i in 0..n {
-                st.rhs[i] = -(y[i] - c[i] - gh * st.f1[i]);
-            }
-            let lu = st.lu.as_ref().expect("factorised above");
-            if !lu.solve_mut(&mut st.rhs) {
-                break;
-            }
-            let mut finite = true;
-            for i in 0..n {
-                y[i] += st.rhs[i];
-                finite &= y[i].is_finite();
-            }
-            let (norm, worst) = wrms(st.rhs.as_slice(), y, atol, opt.rtol);
-            last = SolveFailure { state: worst, residual: norm, non_finite: !finite };
-            if !finite {
-                break;
-            }
-            if norm <= 1.0 {
-                ok = true;
-                break;
-            }
-            if norm > 0.9 * prev && prev < f64::INFINITY {
-                break;
-            }
-            prev = norm;
+        factor(st, gh);
+    }
+    let mut prev = f64::INFINITY;
+    let mut last = SolveFailure { state: 0, residual: f64::INFINITY, non_finite: false };
+    for _ in 0..opt.max_iter {
+        residual(f, t1, gh, c, y, st);
+        let lu = st.lu.as_ref().expect("factorised above");
+        if !lu.solve_mut(&mut st.rhs) {
+            break;
         }
-        if ok {
+        let mut finite = true;
+        for i in 0..n {
+            y[i] += st.rhs[i];
+            finite &= y[i].is_finite();
+        }
+        let (norm, worst) = wrms(st.rhs.as_slice(), y, atol, opt.rtol);
+        last = SolveFailure { state: worst, residual: norm, non_finite: !finite };
+        if !finite {
+            break;
+        }
+        if norm <= 1.0 {
             st.jac_fresh = false;
             return Ok(());
         }
-        attempts += 1;
-        if attempts >= 2 || last.non_finite && attempts >= 2 {
-            return Err(last);
+        if norm > 0.9 * prev {
+            break;
         }
-        // retry with a fresh Jacobian at the predictor
-        y.copy_from_slice(&y0);
-        jacobian(f, t1, y, st, atol);
-        st.lu = None;
+        prev = norm;
     }
+    // 2: full Newton with line search from the predictor
+    y.copy_from_slice(&y0);
+    for _ in 0..3 * opt.max_iter {
+        jacobian(f, t1, y, st, atol);
+        factor(st, gh);
+        residual(f, t1, gh, c, y, st);
+        let g0 = wrms(st.rhs.as_slice(), y, atol, opt.rtol).0;
+        let g_start: Vec<f64> = st.rhs.iter().copied().collect();
+        let lu = st.lu.as_ref().expect("factorised above");
+        let mut delta = st.rhs.clone();
+        if !lu.solve_mut(&mut delta) {
+            break;
+        }
+        let (dnorm, worst) = wrms(delta.as_slice(), y, atol, opt.rtol);
+        let base: Vec<f64> = y.to_vec();
+        let mut lambda = 1.0;
+        let mut accepted = false;
+        for _ in 0..8 {
+            for i in 0..n {
+                y[i] = base[i] + lambda * delta[i];
+            }
+            if y.iter().all(|v| v.is_finite()) {
+                residual(f, t1, gh, c, y, st);
+                let g1 = wrms(st.rhs.as_slice(), y, atol, opt.rtol).0;
+                if g1 < g0 || g1 <= 1e-3 {
+                    accepted = true;
+                    break;
+                }
+            }
+            lambda *= 0.5;
+        }
+        let _ = g_start;
+        last = SolveFailure { state: worst, residual: dnorm, non_finite: !accepted };
+        if !accepted {
+            y.copy_from_slice(&base);
+            break;
+        }
+        if dnorm * lambda <= 1.0 {
+            st.jac_fresh = false;
+            return Ok(());
+        }
+    }
+    Err(last)
+}
+
+/// Fills `st.rhs` with −G(y) = −(y − c − γh·f(t1, y)).
+fn residual(f: &mut dyn FnMut(f64, &[f64], &mut [f64]), t1: f64, gh: f64, c: &[f64], y: &[f64], st: &mut SolverState) {
+    f(t1, y, &mut st.f1);
+    st.stats.rhs_evals += 1;
+    st.stats.newton_iters += 1;
+    for i in 0..y.len() {
+        st.rhs[i] = -(y[i] - c[i] - gh * st.f1[i]);
+    }
+}
+
+fn factor(st: &mut SolverState, gh: f64) {
+    let n = st.jac.nrows();
+    let mut a = -st.jac.clone() * gh;
+    for i in 0..n {
+        a[(i, i)] += 1.0;
+    }
+    st.lu = Some(a.lu());
+    st.lu_gamma_h = gh;
 }
 
 fn jacobian(f: &mut dyn FnMut(f64, &[f64], &mut [f64]), t: f64, y: &mut [f64], st: &mut SolverState, atol: &[f64]) {

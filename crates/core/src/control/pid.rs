@@ -17,6 +17,9 @@ pub struct PidGains {
     pub kd: f64,
     /// Derivative filter time constant [s].
     pub tf: f64,
+    /// Time constant of the first-order low-pass filter on the error input [s] (0 = none):
+    /// keeps the feedback away from the boom's oil-column resonance (≈2.5 Hz).
+    pub tf_in: f64,
 }
 
 /// PID memory.
@@ -26,8 +29,10 @@ pub struct PidState {
     pub integral: f64,
     /// Filtered error derivative [m/s].
     pub deriv: f64,
-    /// Previous error [m].
+    /// Previous (filtered) error [m].
     pub prev: f64,
+    /// Filtered error [m].
+    pub filtered: f64,
     /// Whether `prev` holds a value.
     pub primed: bool,
 }
@@ -36,7 +41,9 @@ impl PidGains {
     /// Corrective velocity [m/s] for error `e` [m] after a scan of `dt` [s]; `saturated` is the
     /// sign (−1, 0, +1) of the actuator saturation at the last scan, with the same sign
     /// convention as the output.
-    pub fn update(&self, st: &mut PidState, e: f64, dt: f64, saturated: f64) -> f64 {
+    pub fn update(&self, st: &mut PidState, e_raw: f64, dt: f64, saturated: f64) -> f64 {
+        st.filtered = if st.primed && self.tf_in > 0.0 { st.filtered + dt / (self.tf_in + dt) * (e_raw - st.filtered) } else { e_raw };
+        let e = st.filtered;
         if st.primed && self.kd != 0.0 {
             let raw = (e - st.prev) / dt;
             let a = dt / (self.tf + dt);
@@ -58,14 +65,14 @@ mod tests {
 
     #[test]
     fn p_only_is_proportional() {
-        let g = PidGains { kp: 2.0, ki: 0.0, kd: 0.0, tf: 0.05 };
+        let g = PidGains { kp: 2.0, ki: 0.0, kd: 0.0, tf: 0.05, tf_in: 0.0 };
         let mut s = PidState::default();
         assert_eq!(g.update(&mut s, 0.1, 0.023, 0.0), -0.2);
     }
 
     #[test]
     fn integrator_holds_while_saturated() {
-        let g = PidGains { kp: 0.0, ki: 1.0, kd: 0.0, tf: 0.05 };
+        let g = PidGains { kp: 0.0, ki: 1.0, kd: 0.0, tf: 0.05, tf_in: 0.0 };
         let mut s = PidState::default();
         g.update(&mut s, 1.0, 0.1, 0.0);
         assert!((s.integral - 0.1).abs() < 1e-12);
@@ -80,7 +87,7 @@ mod tests {
     #[test]
     fn closes_loop_on_integrator_plant() {
         // plant: ė = v (tip error integrates the corrective velocity)
-        let g = PidGains { kp: 1.5, ki: 0.4, kd: 0.1, tf: 0.05 };
+        let g = PidGains { kp: 1.5, ki: 0.4, kd: 0.1, tf: 0.05, tf_in: 0.02 };
         let mut s = PidState::default();
         let mut e = 1.0;
         let dt = 0.023;

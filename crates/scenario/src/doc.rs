@@ -1,0 +1,368 @@
+//! A parsed TOML document that remembers where every value came from (file, line), converts
+//! units on read, and reports keys that were never read (typos) — so every error names the
+//! file, the line and the key, and what was expected.
+
+use crate::units::{to_si, Dim};
+use std::cell::RefCell;
+use std::collections::BTreeSet;
+use std::ops::Range;
+use std::path::{Path, PathBuf};
+
+/// Error in a parameter or scenario file.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("{file}:{line}: {key}: {message}")]
+pub struct FileError {
+    /// File (or `builtin:<name>`).
+    pub file: String,
+    /// 1-based line (0 when unknown).
+    pub line: usize,
+    /// Key path.
+    pub key: String,
+    /// What is wrong and what was expected.
+    pub message: String,
+}
+
+/// A TOML value with its byte span.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Node {
+    /// The value.
+    pub val: Val,
+    /// Byte range in the source.
+    pub span: Range<usize>,
+}
+
+/// TOML value kinds.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Val {
+    /// Number (integer or float).
+    Num(f64),
+    /// String.
+    Str(String),
+    /// Boolean.
+    Bool(bool),
+    /// Array.
+    Arr(Vec<Node>),
+    /// Table (ordered as in the file).
+    Tab(Vec<(String, Node)>),
+}
+
+/// A parsed document.
+#[derive(Debug)]
+pub struct Doc {
+    /// Display name of the source.
+    pub file: String,
+    /// Directory for relative paths in the document.
+    pub dir: PathBuf,
+    text: String,
+    root: Node,
+    used: RefCell<BTreeSet<String>>,
+}
+
+fn convert(v: &toml::de::DeValue, span: Range<usize>) -> Result<Node, String> {
+    use toml::de::DeValue as D;
+    let val = match v {
+        D::String(s) => Val::Str(s.to_string()),
+        D::Integer(i) => {
+            let s = i.as_str().replace('_', "");
+            let n = if i.radix() == 10 { s.parse::<i64>().map_err(|e| e.to_string())? } else { i64::from_str_radix(&s, i.radix()).map_err(|e| e.to_string())? };
+            Val::Num(n as f64)
+        }
+        D::Float(f) => {
+            let s = f.as_str().replace('_', "");
+            let n = match s.as_str() {
+                "inf" | "+inf" => f64::INFINITY,
+                "-inf" => f64::NEG_INFINITY,
+                "nan" | "+nan" | "-nan" => f64::NAN,
+                _ => s.parse::<f64>().map_err(|e| e.to_string())?,
+            };
+            Val::Num(n)
+        }
+        D::Boolean(b) => Val::Bool(*b),
+        D::Datetime(_) => return Err("dates are not used in these files".into()),
+        D::Array(a) => Val::Arr(a.iter().map(|e| convert(e.get_ref(), e.span())).collect::<Result<_, _>>()?),
+        D::Table(t) => Val::Tab(t.iter().map(|(k, v)| Ok((k.get_ref().to_string(), convert(v.get_ref(), v.span())?))).collect::<Result<_, String>>()?),
+    };
+    Ok(Node { val, span })
+}
+
+impl Doc {
+    /// Parses TOML `text` named `file` (relative paths resolve against `dir`).
+    pub fn parse(text: &str, file: &str, dir: &Path) -> Result<Doc, FileError> {
+        let parsed = toml::de::DeTable::parse(text).map_err(|e| {
+            let line = e.span().map(|s| line_of(text, s.start)).unwrap_or(0);
+            FileError { file: file.into(), line, key: "(syntax)".into(), message: e.message().trim().to_string() }
+        })?;
+        let span = parsed.span();
+        let root = convert(&toml::de::DeValue::Table(parsed.into_inner()), span).map_err(|m| FileError { file: file.into(), line: 0, key: "(syntax)".into(), message: m })?;
+        Ok(Doc { file: file.into(), dir: dir.to_path_buf(), text: text.into(), root, used: RefCell::new(BTreeSet::new()) })
+    }
+
+    /// Reads and parses a file.
+    pub fn read(path: &Path) -> Result<Doc, FileError> {
+        let text = std::fs::read_to_string(path).map_err(|e| FileError { file: path.display().to_string(), line: 0, key: "(file)".into(), message: format!("cannot read: {e}") })?;
+        let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+        Doc::parse(&text, &path.display().to_string(), &dir)
+    }
+
+    /// An error at `key` (line of the key if present).
+    pub fn err(&self, key: &str, message: impl Into<String>) -> FileError {
+        let line = self.find(key).map(|n| line_of(&self.text, n.span.start)).unwrap_or(0);
+        FileError { file: self.file.clone(), line, key: key.into(), message: message.into() }
+    }
+
+    /// The node at dotted `key` ("a.b.c"; array elements as "a.b[2]").
+    pub fn find(&self, key: &str) -> Option<&Node> {
+        let mut cur = &self.root;
+        for part in key.split('.') {
+            let (name, idx) = match part.find('[') {
+                Some(i) => (&part[..i], part[i + 1..part.len() - 1].parse::<usize>().ok()),
+                None => (part, None),
+            };
+            if !name.is_empty() {
+                cur = match &cur.val {
+                    Val::Tab(t) => &t.iter().find(|(k, _)| k == name)?.1,
+                    _ => return None,
+                };
+            }
+            if let Some(i) = idx {
+                cur = match &cur.val {
+                    Val::Arr(a) => a.get(i)?,
+                    _ => return None,
+                };
+            }
+        }
+        Some(cur)
+    }
+
+    /// Replaces (or, inside an existing table, adds) the value at dotted `key`. Fails when
+    /// the key's parent does not exist.
+    pub fn set(&mut self, key: &str, value: Node) -> Result<(), String> {
+        let (parent, last) = match key.rfind('.') {
+            Some(i) => (&key[..i], &key[i + 1..]),
+            None => ("", key),
+        };
+        let target = if parent.is_empty() { Some(&mut self.root) } else { find_mut(&mut self.root, parent) };
+        match target.map(|n| &mut n.val) {
+            Some(Val::Tab(t)) => {
+                if let Some(slot) = t.iter_mut().find(|(k, _)| k == last) {
+                    slot.1 = value;
+                    Ok(())
+                } else {
+                    Err(format!("the parameter file has no `{key}`"))
+                }
+            }
+            _ => Err(format!("the parameter file has no `{parent}` table")),
+        }
+    }
+
+    fn mark(&self, key: &str) {
+        self.used.borrow_mut().insert(key.to_string());
+    }
+
+    /// Whether `key` exists.
+    pub fn has(&self, key: &str) -> bool {
+        self.find(key).is_some()
+    }
+
+    /// Marks a whole sub-tree as read.
+    pub fn touch(&self, key: &str) {
+        self.mark(key);
+    }
+
+    fn number_of(&self, key: &str, n: &Node, dim: Dim) -> Result<f64, FileError> {
+        let (v, unit) = match &n.val {
+            Val::Num(v) => (*v, dim.si().to_string()),
+            Val::Tab(t) => {
+                let mut value = None;
+                let mut unit = None;
+                for (k, c) in t {
+                    match (k.as_str(), &c.val) {
+                        ("value", Val::Num(v)) => value = Some(*v),
+                        ("unit", Val::Str(s)) => unit = Some(s.clone()),
+                        ("source", Val::Str(_)) | ("note", Val::Str(_)) => {}
+                        (other, _) => return Err(self.err(key, format!("unexpected field `{other}` (a parameter is a number or {{ value = <number>, unit = \"{}\", source = \"...\" }})", dim.si()))),
+                    }
+                }
+                let value = value.ok_or_else(|| self.err(key, "missing `value` (a number)"))?;
+                (value, unit.unwrap_or_else(|| dim.si().to_string()))
+            }
+            _ => return Err(self.err(key, format!("expected a number in {} or {{ value, unit, source }}", dim.si()))),
+        };
+        if !v.is_finite() {
+            return Err(self.err(key, "must be a finite number"));
+        }
+        to_si(v, &unit, dim).map_err(|m| self.err(key, m))
+    }
+
+    /// A required number in SI.
+    pub fn num(&self, key: &str, dim: Dim) -> Result<f64, FileError> {
+        self.mark(key);
+        let n = self.find(key).ok_or_else(|| self.err(key, format!("missing required parameter (a number in {})", dim.si())))?;
+        self.number_of(key, n, dim)
+    }
+
+    /// An optional number in SI.
+    pub fn num_or(&self, key: &str, dim: Dim, default: f64) -> Result<f64, FileError> {
+        if self.has(key) {
+            self.num(key, dim)
+        } else {
+            Ok(default)
+        }
+    }
+
+    /// A positive number in SI.
+    pub fn pos(&self, key: &str, dim: Dim) -> Result<f64, FileError> {
+        let v = self.num(key, dim)?;
+        if v > 0.0 {
+            Ok(v)
+        } else {
+            Err(self.err(key, format!("must be positive, got {v} {}", dim.si())))
+        }
+    }
+
+    /// A non-negative number in SI.
+    pub fn nonneg(&self, key: &str, dim: Dim) -> Result<f64, FileError> {
+        let v = self.num(key, dim)?;
+        if v >= 0.0 {
+            Ok(v)
+        } else {
+            Err(self.err(key, format!("must not be negative, got {v} {}", dim.si())))
+        }
+    }
+
+    /// A vector of numbers in SI, of length `n` (a plain array, or `{ value = [..], unit }`).
+    pub fn vec(&self, key: &str, dim: Dim, n: usize) -> Result<Vec<f64>, FileError> {
+        self.mark(key);
+        let node = self.find(key).ok_or_else(|| self.err(key, format!("missing required parameter (an array of {n} numbers in {})", dim.si())))?;
+        let (items, unit) = match &node.val {
+            Val::Arr(a) => (a.clone(), dim.si().to_string()),
+            Val::Tab(t) => {
+                let mut items = None;
+                let mut unit = dim.si().to_string();
+                for (k, c) in t {
+                    match (k.as_str(), &c.val) {
+                        ("value", Val::Arr(a)) => items = Some(a.clone()),
+                        ("unit", Val::Str(s)) => unit = s.clone(),
+                        ("source", _) | ("note", _) => {}
+                        (other, _) => return Err(self.err(key, format!("unexpected field `{other}`"))),
+                    }
+                }
+                (items.ok_or_else(|| self.err(key, "missing `value` (an array)"))?, unit)
+            }
+            _ => return Err(self.err(key, format!("expected an array of {n} numbers"))),
+        };
+        if items.len() != n {
+            return Err(self.err(key, format!("expected {n} numbers, got {}", items.len())));
+        }
+        items
+            .iter()
+            .map(|it| match it.val {
+                Val::Num(v) if v.is_finite() => to_si(v, &unit, dim).map_err(|m| self.err(key, m)),
+                _ => Err(self.err(key, "array elements must be finite numbers")),
+            })
+            .collect()
+    }
+
+    /// A required string.
+    pub fn str(&self, key: &str) -> Result<String, FileError> {
+        self.mark(key);
+        match self.find(key).map(|n| &n.val) {
+            Some(Val::Str(s)) => Ok(s.clone()),
+            Some(_) => Err(self.err(key, "expected a string")),
+            None => Err(self.err(key, "missing required string")),
+        }
+    }
+
+    /// An optional string.
+    pub fn str_opt(&self, key: &str) -> Result<Option<String>, FileError> {
+        if self.has(key) {
+            self.str(key).map(Some)
+        } else {
+            Ok(None)
+        }
+    }
+
+    /// An optional boolean.
+    pub fn bool_or(&self, key: &str, default: bool) -> Result<bool, FileError> {
+        self.mark(key);
+        match self.find(key).map(|n| &n.val) {
+            Some(Val::Bool(b)) => Ok(*b),
+            Some(_) => Err(self.err(key, "expected true or false")),
+            None => Ok(default),
+        }
+    }
+
+    /// Number of elements of the array at `key` (0 if absent); errors if not an array.
+    pub fn len(&self, key: &str) -> Result<usize, FileError> {
+        self.mark(key);
+        match self.find(key).map(|n| &n.val) {
+            Some(Val::Arr(a)) => Ok(a.len()),
+            Some(_) => Err(self.err(key, "expected an array")),
+            None => Ok(0),
+        }
+    }
+
+    /// Keys of the table at `key` (empty if absent).
+    pub fn keys(&self, key: &str) -> Vec<String> {
+        match self.find(key).map(|n| &n.val) {
+            Some(Val::Tab(t)) => t.iter().map(|(k, _)| k.clone()).collect(),
+            _ => Vec::new(),
+        }
+    }
+
+    /// The first leaf key that was never read, as an error ("unknown key").
+    pub fn check_unused(&self) -> Result<(), FileError> {
+        let used = self.used.borrow();
+        let mut stack = vec![(String::new(), &self.root)];
+        while let Some((path, n)) = stack.pop() {
+            if !path.is_empty() && used.iter().any(|u| u == &path || path.starts_with(&format!("{u}.")) || path.starts_with(&format!("{u}["))) {
+                continue;
+            }
+            match &n.val {
+                Val::Tab(t) => {
+                    for (k, c) in t.iter().rev() {
+                        let p = if path.is_empty() { k.clone() } else { format!("{path}.{k}") };
+                        stack.push((p, c));
+                    }
+                }
+                Val::Arr(a) if a.iter().all(|x| matches!(x.val, Val::Tab(_))) && !a.is_empty() => {
+                    for (i, c) in a.iter().enumerate().rev() {
+                        stack.push((format!("{path}[{i}]"), c));
+                    }
+                }
+                _ => {
+                    return Err(FileError { file: self.file.clone(), line: line_of(&self.text, n.span.start), key: path.clone(), message: "unknown key (misspelt, or not used by this model)".into() });
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+fn find_mut<'a>(root: &'a mut Node, key: &str) -> Option<&'a mut Node> {
+    let mut cur = root;
+    for part in key.split('.') {
+        let (name, idx) = match part.find('[') {
+            Some(i) => (&part[..i], part[i + 1..part.len().saturating_sub(1)].parse::<usize>().ok()),
+            None => (part, None),
+        };
+        if !name.is_empty() {
+            cur = match &mut cur.val {
+                Val::Tab(t) => &mut t.iter_mut().find(|(k, _)| k == name)?.1,
+                _ => return None,
+            };
+        }
+        if let Some(i) = idx {
+            cur = match &mut cur.val {
+                Val::Arr(a) => a.get_mut(i)?,
+                _ => return None,
+            };
+        }
+    }
+    Some(cur)
+}
+
+/// 1-based line number of byte offset `pos`.
+pub fn line_of(text: &str, pos: usize) -> usize {
+    text[..pos.min(text.len())].bytes().filter(|&b| b == b'\n').count() + 1
+}

@@ -1,0 +1,131 @@
+//! The quayside tracking-error tests of thesis App. A, addressed by their PLC test ID
+//! (App. A §2.5): mode digit (1 PTM, 2 CHM), actuator digit (1 telescoping, 2 slewing,
+//! 3 luffing) and speed (025, 050, 075, 100 %), e.g. 13100 = luffing 100 % PTM,
+//! 21050 = telescoping 50 % CHM.
+//!
+//! Per test: amplitude and speed from tables 3-5, period T = 2πA/V (§2.3; the tables print it
+//! rounded), duration from the tables, start configuration (§2.4: stroke 5 m, slew 90°, luff
+//! 0°; 1.2 m stroke for luffing 100 %; luff 45° for CHM telescoping), vessel COG override
+//! (§2.4.2-2.4.3, tables 7-8), CHM motion split into heave + sway in phase with amplitudes
+//! divided by √2 (§2.4.1), tanh ramp with A = 50/t_max (0.41 for luffing 100 %) and B = π (§3.4).
+//! The pedestal stands still; the motion reaches the PLC only as MRU signals; AMC is on and the
+//! reference locked at the start.
+
+use crate::scenario::{OutputSpec, ParamsSource, Scenario};
+use crate::Error;
+use gw_core::model::{Initial, Mode};
+use gw_core::motion::{Excitation, Sine, TanhRamp};
+
+/// One test of the catalogue.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TestSpec {
+    /// Test id.
+    pub id: u32,
+    /// 1 PTM, 2 CHM.
+    pub mode: u8,
+    /// 1 telescoping, 2 slewing, 3 luffing.
+    pub actuator: u8,
+    /// Speed setting [%].
+    pub percent: u32,
+    /// Actuator speed [m/s or rad/s].
+    pub speed: f64,
+    /// Amplitude [m or rad] (before the CHM √2 split).
+    pub amplitude: f64,
+    /// Duration [s].
+    pub duration: f64,
+}
+
+const SPEEDS: [u32; 4] = [25, 50, 75, 100];
+
+/// Every luffing and telescoping test id (the ones the 2-D model runs).
+pub fn all_2d_ids() -> Vec<u32> {
+    let mut v = Vec::new();
+    for m in [1u32, 2] {
+        for s in SPEEDS {
+            v.push(m * 10_000 + 1000 + s);
+        }
+    }
+    for s in SPEEDS {
+        v.push(13_000 + s);
+    }
+    v
+}
+
+/// Parses and looks up a test id.
+pub fn spec(id_text: &str) -> Result<TestSpec, Error> {
+    let bad = |m: String| Error::Test(m);
+    let id: u32 = id_text.trim().parse().map_err(|_| bad(format!("test id `{id_text}` is not a number; expected 5 digits such as 13100 (luffing 100 % PTM)")))?;
+    if !(10_000..=29_999).contains(&id) {
+        return Err(bad(format!("test id {id} must have 5 digits: mode (1 PTM, 2 CHM), actuator (1 telescoping, 2 slewing, 3 luffing), speed (025, 050, 075, 100)")));
+    }
+    let mode = (id / 10_000) as u8;
+    let actuator = ((id / 1000) % 10) as u8;
+    let percent = id % 1000;
+    let k = SPEEDS.iter().position(|&s| s == percent).ok_or_else(|| bad(format!("test id {id}: speed {percent:03} is not one of 025, 050, 075, 100")))?;
+    let deg = std::f64::consts::PI / 180.0;
+    let (speed, amplitude, duration) = match actuator {
+        1 => ([0.25, 0.5, 0.75, 1.0][k], [2.0, 2.0, 2.0, 3.0][k], [640.0, 320.0, 210.0, 240.0][k]),
+        2 => {
+            if mode == 2 {
+                return Err(bad(format!("test id {id}: crane hook mode (2) applies only to telescoping tests (App. A §2.1)")));
+            }
+            ([0.75, 1.5, 2.25, 3.0][k] * deg, 6.0 * deg, [640.0, 320.0, 210.0, 160.0][k])
+        }
+        3 => {
+            if mode == 2 {
+                return Err(bad(format!("test id {id}: crane hook mode (2) applies only to telescoping tests (App. A §2.1)")));
+            }
+            ([1.5, 3.0, 4.5, 6.0][k] * deg, [6.0, 6.0, 9.0, 9.0][k] * deg, [320.0, 160.0, 160.0, 41.0][k])
+        }
+        _ => return Err(bad(format!("test id {id}: actuator digit {actuator} must be 1 (telescoping), 2 (slewing) or 3 (luffing)"))),
+    };
+    Ok(TestSpec { id, mode, actuator, percent, speed, amplitude, duration })
+}
+
+/// The scenario of a test.
+pub fn scenario(id_text: &str) -> Result<Scenario, Error> {
+    let t = spec(id_text)?;
+    if t.actuator == 2 {
+        return Err(Error::Test(format!("test id {}: slewing tests need the 3-D model (slewing drive), which this version does not have yet", t.id)));
+    }
+    let period = 2.0 * std::f64::consts::PI * t.amplitude / t.speed;
+    let a = if t.actuator == 3 && t.percent == 100 { 0.41 } else { 50.0 / t.duration };
+    let ramp = TanhRamp { a, b: std::f64::consts::PI, t_max: t.duration };
+    let deg = std::f64::consts::PI / 180.0;
+    let (sines, start, point, what) = match t.actuator {
+        1 => {
+            if t.mode == 1 {
+                (vec![Sine { dof: 1, amplitude: t.amplitude, period, phase: 0.0 }], Initial { slew: 90.0 * deg, luff: 0.0, stroke: 5.0 }, None, "telescoping")
+            } else {
+                let a = t.amplitude / 2f64.sqrt();
+                (
+                    vec![Sine { dof: 1, amplitude: a, period, phase: 0.0 }, Sine { dof: 2, amplitude: a, period, phase: 0.0 }],
+                    Initial { slew: 90.0 * deg, luff: 45.0 * deg, stroke: 5.0 },
+                    None,
+                    "telescoping",
+                )
+            }
+        }
+        _ => {
+            let stroke = if t.percent == 100 { 1.2 } else { 5.0 };
+            (vec![Sine { dof: 3, amplitude: t.amplitude, period, phase: 0.0 }], Initial { slew: 90.0 * deg, luff: 0.0, stroke }, Some([43.3, -0.58, 19.277]), "luffing")
+        }
+    };
+    Ok(Scenario {
+        name: format!("{} {what} {} % {}", t.id, t.percent, if t.mode == 1 { "PTM" } else { "CHM" }),
+        params: ParamsSource::Builtin,
+        overrides: Vec::new(),
+        mode: Mode::Quayside,
+        duration: t.duration,
+        dt: 1e-3,
+        settle_time: 2.0,
+        start,
+        motion_point: point,
+        excitation: Excitation::Sines { sines, ramp: Some(ramp) },
+        amc: true,
+        amc_on_time: Some(0.0),
+        gangway_mode: t.mode,
+        output: OutputSpec { log_interval: 0.02, parquet: false, plots: true },
+        origin: format!("quayside {}", t.id),
+    })
+}

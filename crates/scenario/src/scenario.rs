@@ -1,0 +1,263 @@
+//! Scenarios: which gangway, where it stands, what moves it, how the PLC is set, how long, what
+//! to write. Read from a TOML file (`docs/scenario-format.md`) or built by the quayside test
+//! catalogue, then compiled together with the gangway's parameter file into a core `Model`.
+
+use crate::doc::{Doc, FileError, Node, Val};
+use crate::params::{gangway, Gangway};
+use crate::units::Dim;
+use crate::Error;
+use gw_core::control::{PidGains, PlcParams, ValveMap};
+use gw_core::hydraulics::{EdgeKind, Element};
+use gw_core::model::{Initial, Mode, Model, Options, TlsDrive};
+use gw_core::motion::{Excitation, Sine, TanhRamp};
+use gw_core::solver::NewtonOptions;
+use std::path::PathBuf;
+
+/// The built-in gangway parameter file (Kenz EH 16-26/1800).
+pub const BUILTIN_PARAMS: &str = include_str!("../../../params/kenz_eh16_26.toml");
+/// Name of the built-in parameter file in messages.
+pub const BUILTIN_NAME: &str = "builtin:kenz_eh16_26.toml";
+
+/// Where the gangway parameters come from.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ParamsSource {
+    /// The built-in Kenz EH 16-26/1800 file.
+    Builtin,
+    /// A parameter file.
+    File(PathBuf),
+}
+
+/// Output settings.
+#[derive(Clone, Debug, PartialEq)]
+pub struct OutputSpec {
+    /// Log interval [s].
+    pub log_interval: f64,
+    /// Write Parquet instead of CSV.
+    pub parquet: bool,
+    /// Render plots.
+    pub plots: bool,
+}
+
+/// A validated scenario (SI).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Scenario {
+    /// Name.
+    pub name: String,
+    /// Gangway parameters.
+    pub params: ParamsSource,
+    /// Parameter overrides (dotted key in the parameter file → value), applied before reading.
+    pub overrides: Vec<(String, Node)>,
+    /// Quayside or offshore.
+    pub mode: Mode,
+    /// Duration [s].
+    pub duration: f64,
+    /// Step [s].
+    pub dt: f64,
+    /// Settling time [s].
+    pub settle_time: f64,
+    /// Start configuration.
+    pub start: Initial,
+    /// Motion reference point ("vessel COG") in vessel coordinates [m]; `None` = the
+    /// installation's vessel COG.
+    pub motion_point: Option<[f64; 3]>,
+    /// The motion.
+    pub excitation: Excitation,
+    /// AMC enabled.
+    pub amc: bool,
+    /// AMC switch-on (reference lock) time [s]; `None` = the parameter file's.
+    pub amc_on_time: Option<f64>,
+    /// Gangway mode for the log (1 PTM, 2 CHM).
+    pub gangway_mode: u8,
+    /// Outputs.
+    pub output: OutputSpec,
+    /// Source of the scenario (file name or `quayside <id>`), for messages and metadata.
+    pub origin: String,
+}
+
+impl Scenario {
+    /// The parameter document with the overrides applied.
+    pub fn params_doc(&self) -> Result<Doc, Error> {
+        let mut d = match &self.params {
+            ParamsSource::Builtin => Doc::parse(BUILTIN_PARAMS, BUILTIN_NAME, std::path::Path::new("."))?,
+            ParamsSource::File(p) => Doc::read(p)?,
+        };
+        for (k, v) in &self.overrides {
+            d.set(k, v.clone()).map_err(|m| FileError { file: self.origin.clone(), line: 0, key: format!("overrides.\"{k}\""), message: m })?;
+        }
+        Ok(d)
+    }
+
+    /// Reads the gangway and compiles the model.
+    pub fn compile(&self) -> Result<Model, Error> {
+        let d = self.params_doc()?;
+        let gw = gangway(&d)?;
+        d.check_unused()?;
+        compile(self, &gw)
+    }
+}
+
+const DOFS: [&str; 6] = ["surge", "sway", "heave", "roll", "pitch", "yaw"];
+
+/// Reads a scenario file.
+pub fn read(path: &std::path::Path) -> Result<Scenario, Error> {
+    let d = Doc::read(path)?;
+    from_doc(&d)
+}
+
+/// Reads a scenario from a parsed document.
+pub fn from_doc(d: &Doc) -> Result<Scenario, Error> {
+    let name = d.str_opt("scenario.name")?.unwrap_or_else(|| "scenario".into());
+    let params = match d.str_opt("scenario.gangway")?.as_deref() {
+        None | Some("builtin") => ParamsSource::Builtin,
+        Some(p) => {
+            let path = d.dir.join(p);
+            if !path.exists() {
+                return Err(d.err("scenario.gangway", format!("parameter file `{}` does not exist", path.display())).into());
+            }
+            ParamsSource::File(path)
+        }
+    };
+    let mode = match d.str_opt("scenario.mode")?.as_deref() {
+        None | Some("quayside") => Mode::Quayside,
+        Some("offshore") => Mode::Offshore,
+        Some(other) => return Err(d.err("scenario.mode", format!("expected \"quayside\" or \"offshore\", got \"{other}\"")).into()),
+    };
+    let duration = d.pos("scenario.duration", Dim::Time)?;
+    let dt = d.num_or("simulation.step", Dim::Time, 1e-3)?;
+    if !(dt > 0.0 && dt <= 0.01) {
+        return Err(d.err("simulation.step", "must lie in (0, 10 ms]").into());
+    }
+    let settle_time = d.num_or("simulation.settle_time", Dim::Time, 2.0)?;
+    let start = Initial {
+        slew: d.num_or("start.slew_angle", Dim::Angle, std::f64::consts::FRAC_PI_2)?,
+        luff: d.num_or("start.luffing_angle", Dim::Angle, 0.0)?,
+        stroke: d.num_or("start.stroke", Dim::Length, 5.0)?,
+    };
+    let motion_point = if d.has("motion.reference_point") {
+        let v = d.vec("motion.reference_point", Dim::Length, 3)?;
+        Some([v[0], v[1], v[2]])
+    } else {
+        None
+    };
+    let mut sines = Vec::new();
+    for i in 0..d.len("motion.sine")? {
+        let k = format!("motion.sine[{i}]");
+        let dof_name = d.str(&format!("{k}.dof"))?;
+        let dof = DOFS.iter().position(|x| *x == dof_name).ok_or_else(|| d.err(&format!("{k}.dof"), format!("unknown degree of freedom `{dof_name}` (surge, sway, heave, roll, pitch, yaw)")))?;
+        let dim = if dof < 3 { Dim::Length } else { Dim::Angle };
+        sines.push(Sine { dof, amplitude: d.num(&format!("{k}.amplitude"), dim)?, period: d.pos(&format!("{k}.period"), Dim::Time)?, phase: d.num_or(&format!("{k}.phase"), Dim::Angle, 0.0)? });
+    }
+    let ramp = if d.has("motion.ramp") {
+        Some(TanhRamp { a: d.pos("motion.ramp.a", Dim::PerSecond)?, b: d.num_or("motion.ramp.b", Dim::Dimensionless, std::f64::consts::PI)?, t_max: d.num_or("motion.ramp.t_max", Dim::Time, duration)? })
+    } else {
+        None
+    };
+    let excitation = if sines.is_empty() { Excitation::Still } else { Excitation::Sines { sines, ramp } };
+    let amc = d.bool_or("controller.amc", true)?;
+    let amc_on_time = if d.has("controller.amc_on_time") { Some(d.nonneg("controller.amc_on_time", Dim::Time)?) } else { None };
+    let mut overrides = Vec::new();
+    for key in d.keys("controller") {
+        if key == "amc" || key == "amc_on_time" {
+            continue;
+        }
+        d.touch(&format!("controller.{key}"));
+        overrides.push((format!("controller.{key}"), d.find(&format!("controller.{key}")).cloned().expect("listed key")));
+    }
+    if let Some(Node { val: Val::Tab(t), .. }) = d.find("overrides") {
+        d.touch("overrides");
+        for (k, v) in t {
+            overrides.push((k.clone(), v.clone()));
+        }
+    }
+    let output = OutputSpec {
+        log_interval: d.num_or("output.log_interval", Dim::Time, 0.02)?,
+        parquet: match d.str_opt("output.format")?.as_deref() {
+            None | Some("csv") => false,
+            Some("parquet") => true,
+            Some(o) => return Err(d.err("output.format", format!("expected \"csv\" or \"parquet\", got \"{o}\"")).into()),
+        },
+        plots: d.bool_or("output.plots", true)?,
+    };
+    let gangway_mode = match d.str_opt("scenario.gangway_mode")?.as_deref() {
+        None | Some("ptm") => 1,
+        Some("chm") => 2,
+        Some(o) => return Err(d.err("scenario.gangway_mode", format!("expected \"ptm\" or \"chm\", got \"{o}\"")).into()),
+    };
+    d.check_unused()?;
+    Ok(Scenario { name, params, overrides, mode, duration, dt, settle_time, start, motion_point, excitation, amc, amc_on_time, gangway_mode, output, origin: d.file.clone() })
+}
+
+fn steps(what: &str, t: f64, dt: f64) -> Result<u32, Error> {
+    let n = (t / dt).round();
+    if n < 1.0 || ((n * dt) - t).abs() > 1e-9 * t.max(1.0) {
+        return Err(Error::Core(gw_core::Error::InvalidParameter { key: what.into(), reason: format!("{t} s is not an integer multiple of the simulation step {dt} s") }));
+    }
+    Ok(n as u32)
+}
+
+/// Compiles a scenario with its gangway into a core model.
+pub fn compile(sc: &Scenario, gw: &Gangway) -> Result<Model, Error> {
+    let c = &gw.controller;
+    let scan_steps = steps("controller.scan_time", c.scan_time, sc.dt)?;
+    let log_every = steps("output.log_interval", sc.output.log_interval, sc.dt)?;
+    let (valve_map, cap_area) = {
+        let valve = match &gw.luffing.elements[gw.roles.valve] {
+            Element::Valve(v) => v,
+            _ => unreachable!(),
+        };
+        let cyl = match &gw.luffing.elements[gw.roles.cylinder] {
+            Element::Cylinder(c) => c,
+            _ => unreachable!(),
+        };
+        let edge = |k: EdgeKind| valve.edges.iter().find(|(kk, _)| *kk == k).map(|(_, e)| e.clone());
+        let (pa, at) = match (edge(EdgeKind::PA), edge(EdgeKind::AT)) {
+            (Some(a), Some(b)) => (a, b),
+            _ => return Err(Error::Core(gw_core::Error::InvalidParameter { key: "hydraulics.luffing.elements.luffing_valve".into(), reason: "the luffing valve needs the pa and at edges".into() })),
+        };
+        let law = &gw.luffing.law;
+        let rho = gw.luffing.fluid.density;
+        // data-sheet nominal flow back from the area (same density and drop as specified)
+        let dp_nom = gw.luffing.elements.iter().find_map(|e| if let Element::Compensator(c) = e { Some(c.p_set) } else { None }).unwrap_or(25e5);
+        let q_of = |a: f64| a * law.cd * (2.0 * dp_nom / rho).sqrt();
+        (ValveMap { extend: pa.characteristic.clone(), retract: at.characteristic.clone(), q_nom_extend: q_of(pa.area_max), q_nom_retract: q_of(at.area_max) }, cyl.area_a)
+    };
+    let gains = |g: [f64; 3]| PidGains { kp: g[0], ki: g[1], kd: g[2], tf: c.tf, tf_in: c.tf_in };
+    let plc = PlcParams {
+        scan_steps,
+        latency_scans: c.latency_scans,
+        mru_point: sc.motion_point.unwrap_or(gw.vessel_cog),
+        equipment_point: gw.equipment_point,
+        amc_enabled: sc.amc,
+        amc_on_time: sc.amc_on_time.unwrap_or(c.amc_on_time),
+        luff: gains(c.luff),
+        tls: gains(c.tls),
+        slew: gains([0.0; 3]),
+        luff_valve: valve_map,
+        cap_area,
+        tls_max_speed: gw.tls_max_speed,
+        slew_max_speed: 3f64.to_radians(),
+        slew_active: false,
+        luff_limits: c.luff_limits,
+        tls_limits: c.tls_limits,
+        slew_limits: [-std::f64::consts::PI * 4.0, std::f64::consts::PI * 4.0],
+        gangway_mode: sc.gangway_mode,
+    };
+    let model = Model {
+        name: sc.name.clone(),
+        opt: Options { dt: sc.dt, log_every, duration: sc.duration, settle_time: sc.settle_time, newton: NewtonOptions { max_iter: 6, rtol: 1e-6 } },
+        mode: sc.mode,
+        gravity: gw.gravity,
+        mech: gw.mech.clone(),
+        active: [false, true, true],
+        luffing: gw.luffing.clone(),
+        roles: gw.roles.clone(),
+        tls_drive: TlsDrive { max_speed: gw.tls_max_speed, delay_steps: (gw.tls_delay / sc.dt).round() as usize },
+        plc,
+        excitation: sc.excitation.clone(),
+        initial: sc.start.clone(),
+        ambient: gw.ambient.clone(),
+        atol: Vec::new(),
+        n_states: 0,
+    };
+    Ok(model.compile()?)
+}
