@@ -77,7 +77,10 @@ impl Data {
     /// Restores a snapshot taken from a run of the same model.
     pub fn restore(&mut self, m: &Model, snap: &Data) -> crate::Result<()> {
         if snap.x.len() != m.n_states {
-            return Err(crate::Error::InvalidInput { signal: "snapshot".into(), reason: format!("has {} states, the model {}", snap.x.len(), m.n_states) });
+            return Err(crate::Error::InvalidInput {
+                signal: "snapshot".into(),
+                reason: format!("has {} states, the model {}", snap.x.len(), m.n_states),
+            });
         }
         *self = snap.clone();
         Ok(())

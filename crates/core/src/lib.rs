@@ -23,6 +23,7 @@ pub mod motion;
 pub mod signals;
 pub mod sim;
 pub mod solver;
+pub mod stats;
 pub mod table;
 
 pub use data::Data;

@@ -140,7 +140,10 @@ pub struct Model {
 }
 
 fn bad(key: &str, reason: impl Into<String>) -> Error {
-    Error::InvalidParameter { key: key.into(), reason: reason.into() }
+    Error::InvalidParameter {
+        key: key.into(),
+        reason: reason.into(),
+    }
 }
 
 fn positive(key: &str, v: f64) -> Result<()> {
@@ -170,12 +173,18 @@ impl Model {
         positive("mechanics.telescope.stroke", m.stroke_max)?;
         positive("mechanics.ropes.ea", m.ropes.ea)?;
         if !(0.0..=m.stroke_max).contains(&self.initial.stroke) {
-            return Err(bad("start.stroke", format!("must lie within 0..{} m", m.stroke_max)));
+            return Err(bad(
+                "start.stroke",
+                format!("must lie within 0..{} m", m.stroke_max),
+            ));
         }
         let g0 = m.geometry.at(self.initial.luff);
         let x0 = g0.k - m.cyl_closed_length;
         if !(0.0..=m.cyl_stroke).contains(&x0) {
-            return Err(bad("start.luffing_angle", "puts the luffing cylinder beyond its stroke"));
+            return Err(bad(
+                "start.luffing_angle",
+                "puts the luffing cylinder beyond its stroke",
+            ));
         }
         let n_nodes = self.luffing.nodes.len();
         for (i, e) in self.luffing.elements.iter().enumerate() {
@@ -183,18 +192,27 @@ impl Model {
                 Element::Orifice(o) => o.a < n_nodes && o.b < n_nodes,
                 Element::Check(v) | Element::Relief(v) => v.a < n_nodes && v.b < n_nodes,
                 Element::Compensator(c) => [c.a, c.b, c.x, c.y].iter().all(|&k| k < n_nodes),
-                Element::Valve(v) => v.edges.iter().all(|(_, e)| e.from < n_nodes && e.to < n_nodes),
+                Element::Valve(v) => v
+                    .edges
+                    .iter()
+                    .all(|(_, e)| e.from < n_nodes && e.to < n_nodes),
                 Element::Pump(p) => p.out < n_nodes && p.suction < n_nodes,
                 Element::Accumulator(a) => a.node < n_nodes,
                 Element::Cylinder(c) => c.a < n_nodes && c.b < n_nodes,
             };
             if !ok {
-                return Err(bad(&format!("hydraulics.elements[{i}]"), "refers to a node that does not exist"));
+                return Err(bad(
+                    &format!("hydraulics.elements[{i}]"),
+                    "refers to a node that does not exist",
+                ));
             }
         }
         for (i, n) in self.luffing.nodes.iter().enumerate() {
             if n.fixed_pressure.is_none() && !(n.volume > 0.0) {
-                return Err(bad(&format!("hydraulics.nodes[{i}].volume"), "every state node needs a positive volume"));
+                return Err(bad(
+                    &format!("hydraulics.nodes[{i}].volume"),
+                    "every state node needs a positive volume",
+                ));
             }
         }
         let n = self.luffing.layout(crate::model::sx::N);
@@ -228,7 +246,15 @@ impl Model {
 
     /// Name of state `i` (for error messages).
     pub fn state_name(&self, i: usize) -> String {
-        const MECH: [&str; sx::N] = ["luffing angle", "luffing rate", "telescoping stroke", "telescoping rate", "drum payout", "slew angle", "slew rate"];
+        const MECH: [&str; sx::N] = [
+            "luffing angle",
+            "luffing rate",
+            "telescoping stroke",
+            "telescoping rate",
+            "drum payout",
+            "slew angle",
+            "slew rate",
+        ];
         if i < sx::N {
             return MECH[i].into();
         }

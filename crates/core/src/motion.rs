@@ -45,7 +45,9 @@ impl Pose {
         let rz = rot_z(ps);
         let ry = rot_y(th);
         let inner = Vector3::y() * thd + ry * (Vector3::x() * phd);
-        let inner_d = Vector3::y() * thdd + Vector3::y().cross(&(ry * Vector3::x())) * (thd * phd) + ry * (Vector3::x() * phdd);
+        let inner_d = Vector3::y() * thdd
+            + Vector3::y().cross(&(ry * Vector3::x())) * (thd * phd)
+            + ry * (Vector3::x() * phdd);
         Vector3::z() * psdd + Vector3::z().cross(&(rz * inner)) * psd + rz * inner_d
     }
 
@@ -55,7 +57,12 @@ impl Pose {
 
     /// Position in G [m] of the vessel point `r_p` (vessel coordinates), with motion reference
     /// point `r_c` and equipment point `r_e` (vessel coordinates).
-    pub fn point(&self, r_p: &Vector3<f64>, r_c: &Vector3<f64>, r_e: &Vector3<f64>) -> Vector3<f64> {
+    pub fn point(
+        &self,
+        r_p: &Vector3<f64>,
+        r_c: &Vector3<f64>,
+        r_e: &Vector3<f64>,
+    ) -> Vector3<f64> {
         (r_c - r_e) + self.t() + self.rotation() * (r_p - r_c)
     }
 
@@ -101,7 +108,11 @@ pub struct TanhRamp {
 impl TanhRamp {
     /// (R, dR/dt, d²R/dt²) at time t [s].
     pub fn eval(&self, t: f64) -> (f64, f64, f64) {
-        let (u, ud) = if t < 0.5 * self.t_max { (self.a * t - self.b, self.a) } else { (-self.a * t + self.a * self.t_max - self.b, -self.a) };
+        let (u, ud) = if t < 0.5 * self.t_max {
+            (self.a * t - self.b, self.a)
+        } else {
+            (-self.a * t + self.a * self.t_max - self.b, -self.a)
+        };
         let th = u.tanh();
         let sech2 = 1.0 - th * th;
         (0.5 * (1.0 + th), 0.5 * ud * sech2, -ud * ud * sech2 * th)
@@ -144,18 +155,37 @@ impl MotionTable {
         let u = ((t - self.t0) / self.dt).max(0.0);
         let i = (u.floor() as usize).min(n.saturating_sub(2));
         if n == 1 {
-            return Pose { eta: self.eta[0], ..Default::default() };
+            return Pose {
+                eta: self.eta[0],
+                ..Default::default()
+            };
         }
         let s = (u - i as f64).clamp(0.0, 1.0);
         let h = self.dt;
         let mut p = Pose::default();
         for k in 0..6 {
-            let (y0, y1, m0, m1) = (self.eta[i][k], self.eta[i + 1][k], self.eta_d[i][k] * h, self.eta_d[i + 1][k] * h);
+            let (y0, y1, m0, m1) = (
+                self.eta[i][k],
+                self.eta[i + 1][k],
+                self.eta_d[i][k] * h,
+                self.eta_d[i + 1][k] * h,
+            );
             let s2 = s * s;
             let s3 = s2 * s;
-            p.eta[k] = (2.0 * s3 - 3.0 * s2 + 1.0) * y0 + (s3 - 2.0 * s2 + s) * m0 + (-2.0 * s3 + 3.0 * s2) * y1 + (s3 - s2) * m1;
-            p.eta_d[k] = ((6.0 * s2 - 6.0 * s) * y0 + (3.0 * s2 - 4.0 * s + 1.0) * m0 + (-6.0 * s2 + 6.0 * s) * y1 + (3.0 * s2 - 2.0 * s) * m1) / h;
-            p.eta_dd[k] = ((12.0 * s - 6.0) * y0 + (6.0 * s - 4.0) * m0 + (-12.0 * s + 6.0) * y1 + (6.0 * s - 2.0) * m1) / (h * h);
+            p.eta[k] = (2.0 * s3 - 3.0 * s2 + 1.0) * y0
+                + (s3 - 2.0 * s2 + s) * m0
+                + (-2.0 * s3 + 3.0 * s2) * y1
+                + (s3 - s2) * m1;
+            p.eta_d[k] = ((6.0 * s2 - 6.0 * s) * y0
+                + (3.0 * s2 - 4.0 * s + 1.0) * m0
+                + (-6.0 * s2 + 6.0 * s) * y1
+                + (3.0 * s2 - 2.0 * s) * m1)
+                / h;
+            p.eta_dd[k] = ((12.0 * s - 6.0) * y0
+                + (6.0 * s - 4.0) * m0
+                + (-12.0 * s + 6.0) * y1
+                + (6.0 * s - 2.0) * m1)
+                / (h * h);
         }
         p
     }
@@ -220,8 +250,25 @@ mod tests {
     #[test]
     fn ramped_sines_have_exact_derivatives() {
         let e = Excitation::Sines {
-            sines: vec![Sine { dof: 3, amplitude: 0.157, period: 9.42, phase: 0.0 }, Sine { dof: 1, amplitude: 2.0, period: 18.85, phase: 0.3 }],
-            ramp: Some(TanhRamp { a: 0.41, b: std::f64::consts::PI, t_max: 41.0 }),
+            sines: vec![
+                Sine {
+                    dof: 3,
+                    amplitude: 0.157,
+                    period: 9.42,
+                    phase: 0.0,
+                },
+                Sine {
+                    dof: 1,
+                    amplitude: 2.0,
+                    period: 18.85,
+                    phase: 0.3,
+                },
+            ],
+            ramp: Some(TanhRamp {
+                a: 0.41,
+                b: std::f64::consts::PI,
+                t_max: 41.0,
+            }),
         };
         for &t in &[0.5, 7.0, 15.0, 20.3, 33.0, 40.0] {
             fd_check(&e, t);
@@ -230,7 +277,11 @@ mod tests {
 
     #[test]
     fn ramp_starts_and_ends_near_zero() {
-        let r = TanhRamp { a: 50.0 / 240.0, b: std::f64::consts::PI, t_max: 240.0 };
+        let r = TanhRamp {
+            a: 50.0 / 240.0,
+            b: std::f64::consts::PI,
+            t_max: 240.0,
+        };
         assert!(r.eval(0.0).0 < 0.002);
         assert!(r.eval(240.0).0 < 0.002);
         assert!((r.eval(120.0).0 - 1.0).abs() < 1e-6);
@@ -239,7 +290,14 @@ mod tests {
     #[test]
     fn omega_matches_rotation_derivative() {
         let e = Excitation::Sines {
-            sines: (0..6).map(|k| Sine { dof: k, amplitude: 0.1 + 0.02 * k as f64, period: 5.0 + k as f64, phase: 0.2 * k as f64 }).collect(),
+            sines: (0..6)
+                .map(|k| Sine {
+                    dof: k,
+                    amplitude: 0.1 + 0.02 * k as f64,
+                    period: 5.0 + k as f64,
+                    phase: 0.2 * k as f64,
+                })
+                .collect(),
             ramp: None,
         };
         let t = 1.3;
@@ -248,7 +306,11 @@ mod tests {
         let rd = (e.eval(t + h).rotation() - e.eval(t - h).rotation()) / (2.0 * h);
         let wx = rd * p.rotation().transpose();
         let w = p.omega();
-        assert!((wx[(2, 1)] - w.x).abs() < 1e-6 && (wx[(0, 2)] - w.y).abs() < 1e-6 && (wx[(1, 0)] - w.z).abs() < 1e-6);
+        assert!(
+            (wx[(2, 1)] - w.x).abs() < 1e-6
+                && (wx[(0, 2)] - w.y).abs() < 1e-6
+                && (wx[(1, 0)] - w.z).abs() < 1e-6
+        );
         let ad = (e.eval(t + h).omega() - e.eval(t - h).omega()) / (2.0 * h);
         assert!((ad - p.alpha()).norm() < 1e-6);
     }

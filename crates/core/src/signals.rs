@@ -120,7 +120,9 @@ pub fn outputs(m: &Model, d: &mut Data) -> Outputs {
         Some(r) => tip - Vector3::from(r),
         None => Vector3::zeros(),
     };
-    let r_gw = pose.rotation() * crate::mechanics::rot_z(x[sx::PSI]) * crate::mechanics::rot_y(-x[sx::THETA]);
+    let r_gw = pose.rotation()
+        * crate::mechanics::rot_z(x[sx::PSI])
+        * crate::mechanics::rot_y(-x[sx::THETA]);
     let ew = r_gw.transpose() * err;
     let mut o = Outputs {
         time: d.time,
@@ -185,9 +187,28 @@ pub fn audit(d: &mut Data, o: &Outputs) {
 
 /// Calls `f(info, value)` for every signal, in table order. `info` is only built when
 /// `want_info` is set (building the table); otherwise a shared placeholder is passed.
-pub fn visit(m: &Model, d: &Data, o: &Outputs, want_info: bool, f: &mut dyn FnMut(Option<SignalInfo>, f64)) {
-    let mut s = |name: &str, key: &str, unit: &'static str, du: &'static str, scale: f64, desc: &'static str, v: f64| {
-        let info = want_info.then(|| SignalInfo { name: name.into(), key: key.into(), unit, display_unit: du, scale, description: desc });
+pub fn visit(
+    m: &Model,
+    d: &Data,
+    o: &Outputs,
+    want_info: bool,
+    f: &mut dyn FnMut(Option<SignalInfo>, f64),
+) {
+    let mut s = |name: &str,
+                 key: &str,
+                 unit: &'static str,
+                 du: &'static str,
+                 scale: f64,
+                 desc: &'static str,
+                 v: f64| {
+        let info = want_info.then(|| SignalInfo {
+            name: name.into(),
+            key: key.into(),
+            unit,
+            display_unit: du,
+            scale,
+            description: desc,
+        });
         f(info, v * scale);
     };
     let x = &d.x;
@@ -195,113 +216,801 @@ pub fn visit(m: &Model, d: &Data, o: &Outputs, want_info: bool, f: &mut dyn FnMu
     let b = |v: bool| if v { 1.0 } else { 0.0 };
     s("time", "time", "s", "s", 1.0, "simulation time", o.time);
     // thesis App. B variables
-    s("Gangway mode", "gangway_mode", "-", "-", 1.0, "1 = personnel transfer (PTM), 2 = crane hook (CHM)", m.plc.gangway_mode as f64);
-    s("Ref point X", "ref_point_x", "m", "m", 1.0, "locked AMC reference point, global x", log.ref_point[0]);
-    s("Ref point Y", "ref_point_y", "m", "m", 1.0, "locked AMC reference point, global y", log.ref_point[1]);
-    s("Ref point Z", "ref_point_z", "m", "m", 1.0, "locked AMC reference point, global z", log.ref_point[2]);
-    s("FixAmcRef", "fix_amc_ref", "-", "-", 1.0, "reference point locked (1/0)", b(log.ref_locked));
-    s("AMC active", "amc_active", "-", "-", 1.0, "AMC active (1/0)", b(log.amc_active && !d.settling));
-    s("Tls length", "tls_length", "m", "m", 1.0, "telescoping stroke from the drum encoder (PLC)", x[sx::U] + d.tls_encoder_offset);
-    s("Slew angle", "slew_angle", "rad", "deg", DEG, "slewing angle, counter-clockwise from vessel x", x[sx::PSI]);
-    s("Luff angle", "luff_angle", "rad", "deg", DEG, "luffing angle, tip up positive", x[sx::THETA]);
-    s("Luff cyl length", "luff_cyl_length", "m", "m", 1.0, "luffing cylinder pin-to-pin length", o.cyl_length);
+    s(
+        "Gangway mode",
+        "gangway_mode",
+        "-",
+        "-",
+        1.0,
+        "1 = personnel transfer (PTM), 2 = crane hook (CHM)",
+        m.plc.gangway_mode as f64,
+    );
+    s(
+        "Ref point X",
+        "ref_point_x",
+        "m",
+        "m",
+        1.0,
+        "locked AMC reference point, global x",
+        log.ref_point[0],
+    );
+    s(
+        "Ref point Y",
+        "ref_point_y",
+        "m",
+        "m",
+        1.0,
+        "locked AMC reference point, global y",
+        log.ref_point[1],
+    );
+    s(
+        "Ref point Z",
+        "ref_point_z",
+        "m",
+        "m",
+        1.0,
+        "locked AMC reference point, global z",
+        log.ref_point[2],
+    );
+    s(
+        "FixAmcRef",
+        "fix_amc_ref",
+        "-",
+        "-",
+        1.0,
+        "reference point locked (1/0)",
+        b(log.ref_locked),
+    );
+    s(
+        "AMC active",
+        "amc_active",
+        "-",
+        "-",
+        1.0,
+        "AMC active (1/0)",
+        b(log.amc_active && !d.settling),
+    );
+    s(
+        "Tls length",
+        "tls_length",
+        "m",
+        "m",
+        1.0,
+        "telescoping stroke from the drum encoder (PLC)",
+        x[sx::U] + d.tls_encoder_offset,
+    );
+    s(
+        "Slew angle",
+        "slew_angle",
+        "rad",
+        "deg",
+        DEG,
+        "slewing angle, counter-clockwise from vessel x",
+        x[sx::PSI],
+    );
+    s(
+        "Luff angle",
+        "luff_angle",
+        "rad",
+        "deg",
+        DEG,
+        "luffing angle, tip up positive",
+        x[sx::THETA],
+    );
+    s(
+        "Luff cyl length",
+        "luff_cyl_length",
+        "m",
+        "m",
+        1.0,
+        "luffing cylinder pin-to-pin length",
+        o.cyl_length,
+    );
     let names = ["Surge", "Sway", "Heave", "Roll", "Pitch", "Heading"];
     let keys = ["surge", "sway", "heave", "roll", "pitch", "heading"];
     for k in 0..6 {
-        let (u, du, sc) = if k < 3 { ("m", "m", 1.0) } else { ("rad", "deg", DEG) };
-        s(names[k], keys[k], u, du, sc, "vessel motion at the MRU reference point (MRU signal)", o.pose.eta[k]);
+        let (u, du, sc) = if k < 3 {
+            ("m", "m", 1.0)
+        } else {
+            ("rad", "deg", DEG)
+        };
+        s(
+            names[k],
+            keys[k],
+            u,
+            du,
+            sc,
+            "vessel motion at the MRU reference point (MRU signal)",
+            o.pose.eta[k],
+        );
     }
-    s("Heading offset", "heading_offset", "rad", "deg", DEG, "heading offset (not modelled: 0)", 0.0);
-    let snames = ["Surge speed", "Sway speed", "Heave speed", "Roll speed", "Pitch speed", "Heading speed"];
-    let skeys = ["surge_speed", "sway_speed", "heave_speed", "roll_speed", "pitch_speed", "heading_speed"];
+    s(
+        "Heading offset",
+        "heading_offset",
+        "rad",
+        "deg",
+        DEG,
+        "heading offset (not modelled: 0)",
+        0.0,
+    );
+    let snames = [
+        "Surge speed",
+        "Sway speed",
+        "Heave speed",
+        "Roll speed",
+        "Pitch speed",
+        "Heading speed",
+    ];
+    let skeys = [
+        "surge_speed",
+        "sway_speed",
+        "heave_speed",
+        "roll_speed",
+        "pitch_speed",
+        "heading_speed",
+    ];
     for k in 0..6 {
-        let (u, du, sc) = if k < 3 { ("m/s", "m/s", 1.0) } else { ("rad/s", "deg/s", DEG) };
-        s(snames[k], skeys[k], u, du, sc, "vessel motion rate at the MRU reference point (MRU signal)", o.pose.eta_d[k]);
+        let (u, du, sc) = if k < 3 {
+            ("m/s", "m/s", 1.0)
+        } else {
+            ("rad/s", "deg/s", DEG)
+        };
+        s(
+            snames[k],
+            skeys[k],
+            u,
+            du,
+            sc,
+            "vessel motion rate at the MRU reference point (MRU signal)",
+            o.pose.eta_d[k],
+        );
     }
-    s("TL comp req", "tl_comp_req", "m", "m", 1.0, "telescoping stroke the PLC requires", log.comp_req[0]);
-    s("SA comp req", "sa_comp_req", "rad", "deg", DEG, "slewing angle the PLC requires", log.comp_req[1]);
-    s("BA comp req", "ba_comp_req", "rad", "deg", DEG, "luffing angle the PLC requires", log.comp_req[2]);
-    s("LC comp req", "lc_comp_req", "m", "m", 1.0, "luffing cylinder length the PLC requires", log.cyl_req);
-    s("WW x comp", "ww_x_comp", "m", "m", 1.0, "required tip displacement, walkway x", -log.err_walkway[0]);
-    s("WW y comp", "ww_y_comp", "m", "m", 1.0, "required tip displacement, walkway y", -log.err_walkway[1]);
-    s("WW z comp", "ww_z_comp", "m", "m", 1.0, "required tip displacement, walkway z", -log.err_walkway[2]);
-    s("TLS err", "tls_err", "m", "m", 1.0, "tip error, walkway x (PLC)", log.err_walkway[0]);
-    s("SL err", "sl_err", "m", "m", 1.0, "tip error, walkway y (PLC)", log.err_walkway[1]);
-    s("LF err", "lf_err", "m", "m", 1.0, "tip error, walkway z (PLC)", log.err_walkway[2]);
-    s("ERRx", "err_x", "m", "m", 1.0, "tip error, global x (PLC)", log.err_global[0]);
-    s("ERRy", "err_y", "m", "m", 1.0, "tip error, global y (PLC)", log.err_global[1]);
-    s("ERRz", "err_z", "m", "m", 1.0, "tip error, global z (PLC)", log.err_global[2]);
-    s("TLSjoy", "tls_joy", "-", "%", PCT, "telescoping joystick (not used in AMC: 0)", 0.0);
-    s("SLjoy", "sl_joy", "-", "%", PCT, "slewing joystick (not used in AMC: 0)", 0.0);
-    s("LFjoy", "lf_joy", "-", "%", PCT, "luffing joystick (not used in AMC: 0)", 0.0);
-    s("Tele fbck sp", "tele_fbck_sp", "-", "%", PCT, "telescoping feedback set point", log.fbck.tls);
-    s("Tele ffwd sp", "tele_ffwd_sp", "-", "%", PCT, "telescoping feed-forward set point", log.ffwd.tls);
-    s("Tele tot sp", "tele_tot_sp", "-", "%", PCT, "telescoping total set point (saturated)", log.total.tls);
-    s("Slew fbck sp", "slew_fbck_sp", "-", "%", PCT, "slewing feedback set point", log.fbck.slew);
-    s("Slew ffwd sp", "slew_ffwd_sp", "-", "%", PCT, "slewing feed-forward set point", log.ffwd.slew);
-    s("Slew tot sp", "slew_tot_sp", "-", "%", PCT, "slewing total set point (saturated)", log.total.slew);
-    s("Luff fbck sp", "luff_fbck_sp", "-", "%", PCT, "luffing feedback set point", log.fbck.luff);
-    s("Luff ffwd sp", "luff_ffwd_sp", "-", "%", PCT, "luffing feed-forward set point", log.ffwd.luff);
-    s("Luff tot sp", "luff_tot_sp", "-", "%", PCT, "luffing total set point (saturated)", log.total.luff);
+    s(
+        "TL comp req",
+        "tl_comp_req",
+        "m",
+        "m",
+        1.0,
+        "telescoping stroke the PLC requires",
+        log.comp_req[0],
+    );
+    s(
+        "SA comp req",
+        "sa_comp_req",
+        "rad",
+        "deg",
+        DEG,
+        "slewing angle the PLC requires",
+        log.comp_req[1],
+    );
+    s(
+        "BA comp req",
+        "ba_comp_req",
+        "rad",
+        "deg",
+        DEG,
+        "luffing angle the PLC requires",
+        log.comp_req[2],
+    );
+    s(
+        "LC comp req",
+        "lc_comp_req",
+        "m",
+        "m",
+        1.0,
+        "luffing cylinder length the PLC requires",
+        log.cyl_req,
+    );
+    s(
+        "WW x comp",
+        "ww_x_comp",
+        "m",
+        "m",
+        1.0,
+        "required tip displacement, walkway x",
+        -log.err_walkway[0],
+    );
+    s(
+        "WW y comp",
+        "ww_y_comp",
+        "m",
+        "m",
+        1.0,
+        "required tip displacement, walkway y",
+        -log.err_walkway[1],
+    );
+    s(
+        "WW z comp",
+        "ww_z_comp",
+        "m",
+        "m",
+        1.0,
+        "required tip displacement, walkway z",
+        -log.err_walkway[2],
+    );
+    s(
+        "TLS err",
+        "tls_err",
+        "m",
+        "m",
+        1.0,
+        "tip error, walkway x (PLC)",
+        log.err_walkway[0],
+    );
+    s(
+        "SL err",
+        "sl_err",
+        "m",
+        "m",
+        1.0,
+        "tip error, walkway y (PLC)",
+        log.err_walkway[1],
+    );
+    s(
+        "LF err",
+        "lf_err",
+        "m",
+        "m",
+        1.0,
+        "tip error, walkway z (PLC)",
+        log.err_walkway[2],
+    );
+    s(
+        "ERRx",
+        "err_x",
+        "m",
+        "m",
+        1.0,
+        "tip error, global x (PLC)",
+        log.err_global[0],
+    );
+    s(
+        "ERRy",
+        "err_y",
+        "m",
+        "m",
+        1.0,
+        "tip error, global y (PLC)",
+        log.err_global[1],
+    );
+    s(
+        "ERRz",
+        "err_z",
+        "m",
+        "m",
+        1.0,
+        "tip error, global z (PLC)",
+        log.err_global[2],
+    );
+    s(
+        "TLSjoy",
+        "tls_joy",
+        "-",
+        "%",
+        PCT,
+        "telescoping joystick (not used in AMC: 0)",
+        0.0,
+    );
+    s(
+        "SLjoy",
+        "sl_joy",
+        "-",
+        "%",
+        PCT,
+        "slewing joystick (not used in AMC: 0)",
+        0.0,
+    );
+    s(
+        "LFjoy",
+        "lf_joy",
+        "-",
+        "%",
+        PCT,
+        "luffing joystick (not used in AMC: 0)",
+        0.0,
+    );
+    s(
+        "Tele fbck sp",
+        "tele_fbck_sp",
+        "-",
+        "%",
+        PCT,
+        "telescoping feedback set point",
+        log.fbck.tls,
+    );
+    s(
+        "Tele ffwd sp",
+        "tele_ffwd_sp",
+        "-",
+        "%",
+        PCT,
+        "telescoping feed-forward set point",
+        log.ffwd.tls,
+    );
+    s(
+        "Tele tot sp",
+        "tele_tot_sp",
+        "-",
+        "%",
+        PCT,
+        "telescoping total set point (saturated)",
+        log.total.tls,
+    );
+    s(
+        "Slew fbck sp",
+        "slew_fbck_sp",
+        "-",
+        "%",
+        PCT,
+        "slewing feedback set point",
+        log.fbck.slew,
+    );
+    s(
+        "Slew ffwd sp",
+        "slew_ffwd_sp",
+        "-",
+        "%",
+        PCT,
+        "slewing feed-forward set point",
+        log.ffwd.slew,
+    );
+    s(
+        "Slew tot sp",
+        "slew_tot_sp",
+        "-",
+        "%",
+        PCT,
+        "slewing total set point (saturated)",
+        log.total.slew,
+    );
+    s(
+        "Luff fbck sp",
+        "luff_fbck_sp",
+        "-",
+        "%",
+        PCT,
+        "luffing feedback set point",
+        log.fbck.luff,
+    );
+    s(
+        "Luff ffwd sp",
+        "luff_ffwd_sp",
+        "-",
+        "%",
+        PCT,
+        "luffing feed-forward set point",
+        log.ffwd.luff,
+    );
+    s(
+        "Luff tot sp",
+        "luff_tot_sp",
+        "-",
+        "%",
+        PCT,
+        "luffing total set point (saturated)",
+        log.total.luff,
+    );
     let hp = &d.hyd.p;
-    s("LF pump press", "lf_pump_press", "Pa", "bar", BAR, "luffing pump outlet (supply) pressure", hp[m.roles.supply]);
-    s("LF L cyl up press", "lf_l_cyl_up_press", "Pa", "bar", BAR, "luffing cylinder cap side (both cylinders lumped)", hp[m.roles.cap]);
-    s("LF L cyl dwn press", "lf_l_cyl_dwn_press", "Pa", "bar", BAR, "luffing cylinder rod side", hp[m.roles.rod]);
-    s("LF R cyl up press", "lf_r_cyl_up_press", "Pa", "bar", BAR, "right cylinder cap side (= left: lumped)", hp[m.roles.cap]);
-    s("LF R cyl dwn press", "lf_r_cyl_dwn_press", "Pa", "bar", BAR, "right cylinder rod side (= left: lumped)", hp[m.roles.rod]);
-    s("Oil temp", "oil_temp", "K", "degC", 1.0, "oil temperature (parameter)", m.ambient.oil_temperature - 273.15);
-    s("Air temp", "air_temp", "K", "degC", 1.0, "air temperature (parameter)", m.ambient.air_temperature - 273.15);
-    s("Wind speed", "wind_speed", "m/s", "m/s", 1.0, "wind speed (parameter)", m.ambient.wind_speed);
+    s(
+        "LF pump press",
+        "lf_pump_press",
+        "Pa",
+        "bar",
+        BAR,
+        "luffing pump outlet (supply) pressure",
+        hp[m.roles.supply],
+    );
+    s(
+        "LF L cyl up press",
+        "lf_l_cyl_up_press",
+        "Pa",
+        "bar",
+        BAR,
+        "luffing cylinder cap side (both cylinders lumped)",
+        hp[m.roles.cap],
+    );
+    s(
+        "LF L cyl dwn press",
+        "lf_l_cyl_dwn_press",
+        "Pa",
+        "bar",
+        BAR,
+        "luffing cylinder rod side",
+        hp[m.roles.rod],
+    );
+    s(
+        "LF R cyl up press",
+        "lf_r_cyl_up_press",
+        "Pa",
+        "bar",
+        BAR,
+        "right cylinder cap side (= left: lumped)",
+        hp[m.roles.cap],
+    );
+    s(
+        "LF R cyl dwn press",
+        "lf_r_cyl_dwn_press",
+        "Pa",
+        "bar",
+        BAR,
+        "right cylinder rod side (= left: lumped)",
+        hp[m.roles.rod],
+    );
+    s(
+        "Oil temp",
+        "oil_temp",
+        "K",
+        "degC",
+        1.0,
+        "oil temperature (parameter)",
+        m.ambient.oil_temperature - 273.15,
+    );
+    s(
+        "Air temp",
+        "air_temp",
+        "K",
+        "degC",
+        1.0,
+        "air temperature (parameter)",
+        m.ambient.air_temperature - 273.15,
+    );
+    s(
+        "Wind speed",
+        "wind_speed",
+        "m/s",
+        "m/s",
+        1.0,
+        "wind speed (parameter)",
+        m.ambient.wind_speed,
+    );
     // model internals
-    s("Tip X", "tip_x", "m", "m", 1.0, "tip position, global x (true offshore, virtual quayside)", o.tip[0]);
-    s("Tip Y", "tip_y", "m", "m", 1.0, "tip position, global y", o.tip[1]);
-    s("Tip Z", "tip_z", "m", "m", 1.0, "tip position, global z", o.tip[2]);
-    s("Tip error X", "tip_error_x", "m", "m", 1.0, "true tip error, global x", o.tip_error[0]);
-    s("Tip error Y", "tip_error_y", "m", "m", 1.0, "true tip error, global y", o.tip_error[1]);
-    s("Tip error Z", "tip_error_z", "m", "m", 1.0, "true tip error, global z", o.tip_error[2]);
-    s("Tip error norm", "tip_error_norm", "m", "m", 1.0, "norm of the true tip error", o.tip_error_norm());
-    s("Tip error walkway x", "tip_error_wx", "m", "m", 1.0, "true tip error, walkway x", o.tip_error_w[0]);
-    s("Tip error walkway z", "tip_error_wz", "m", "m", 1.0, "true tip error, walkway z", o.tip_error_w[2]);
-    s("Luff rate", "luff_rate", "rad/s", "deg/s", DEG, "luffing rate", x[sx::THETA_D]);
-    s("Tls stroke", "tls_stroke", "m", "m", 1.0, "true telescoping stroke", x[sx::S]);
-    s("Tls speed", "tls_speed", "m/s", "m/s", 1.0, "true telescoping speed", x[sx::S_D]);
-    s("Drum speed", "drum_speed", "m/s", "m/s", 1.0, "winch drum payout speed", d.drum_speed);
-    s("Luff cyl stroke", "luff_cyl_stroke", "m", "m", 1.0, "luffing piston position from fully retracted", o.cyl_length - m.mech.cyl_closed_length);
-    s("Luff cyl speed", "luff_cyl_speed", "m/s", "m/s", 1.0, "luffing piston speed", o.cyl_vel);
-    s("Luff cyl force", "luff_cyl_force", "N", "kN", KN, "luffing cylinder force from pressures", o.cyl_force);
-    s("Rope front tension", "rope_front", "N", "kN", KN, "telescoping front rope tension", o.ropes.0);
-    s("Rope rear tension", "rope_rear", "N", "kN", KN, "telescoping rear rope tension", o.ropes.1);
+    s(
+        "Tip X",
+        "tip_x",
+        "m",
+        "m",
+        1.0,
+        "tip position, global x (true offshore, virtual quayside)",
+        o.tip[0],
+    );
+    s(
+        "Tip Y",
+        "tip_y",
+        "m",
+        "m",
+        1.0,
+        "tip position, global y",
+        o.tip[1],
+    );
+    s(
+        "Tip Z",
+        "tip_z",
+        "m",
+        "m",
+        1.0,
+        "tip position, global z",
+        o.tip[2],
+    );
+    s(
+        "Tip error X",
+        "tip_error_x",
+        "m",
+        "m",
+        1.0,
+        "true tip error, global x",
+        o.tip_error[0],
+    );
+    s(
+        "Tip error Y",
+        "tip_error_y",
+        "m",
+        "m",
+        1.0,
+        "true tip error, global y",
+        o.tip_error[1],
+    );
+    s(
+        "Tip error Z",
+        "tip_error_z",
+        "m",
+        "m",
+        1.0,
+        "true tip error, global z",
+        o.tip_error[2],
+    );
+    s(
+        "Tip error norm",
+        "tip_error_norm",
+        "m",
+        "m",
+        1.0,
+        "norm of the true tip error",
+        o.tip_error_norm(),
+    );
+    s(
+        "Tip error walkway x",
+        "tip_error_wx",
+        "m",
+        "m",
+        1.0,
+        "true tip error, walkway x",
+        o.tip_error_w[0],
+    );
+    s(
+        "Tip error walkway z",
+        "tip_error_wz",
+        "m",
+        "m",
+        1.0,
+        "true tip error, walkway z",
+        o.tip_error_w[2],
+    );
+    s(
+        "Luff rate",
+        "luff_rate",
+        "rad/s",
+        "deg/s",
+        DEG,
+        "luffing rate",
+        x[sx::THETA_D],
+    );
+    s(
+        "Tls stroke",
+        "tls_stroke",
+        "m",
+        "m",
+        1.0,
+        "true telescoping stroke",
+        x[sx::S],
+    );
+    s(
+        "Tls speed",
+        "tls_speed",
+        "m/s",
+        "m/s",
+        1.0,
+        "true telescoping speed",
+        x[sx::S_D],
+    );
+    s(
+        "Drum speed",
+        "drum_speed",
+        "m/s",
+        "m/s",
+        1.0,
+        "winch drum payout speed",
+        d.drum_speed,
+    );
+    s(
+        "Luff cyl stroke",
+        "luff_cyl_stroke",
+        "m",
+        "m",
+        1.0,
+        "luffing piston position from fully retracted",
+        o.cyl_length - m.mech.cyl_closed_length,
+    );
+    s(
+        "Luff cyl speed",
+        "luff_cyl_speed",
+        "m/s",
+        "m/s",
+        1.0,
+        "luffing piston speed",
+        o.cyl_vel,
+    );
+    s(
+        "Luff cyl force",
+        "luff_cyl_force",
+        "N",
+        "kN",
+        KN,
+        "luffing cylinder force from pressures",
+        o.cyl_force,
+    );
+    s(
+        "Rope front tension",
+        "rope_front",
+        "N",
+        "kN",
+        KN,
+        "telescoping front rope tension",
+        o.ropes.0,
+    );
+    s(
+        "Rope rear tension",
+        "rope_rear",
+        "N",
+        "kN",
+        KN,
+        "telescoping rear rope tension",
+        o.ropes.1,
+    );
     for (i, n) in m.luffing.nodes.iter().enumerate() {
         if m.luffing.node_state[i].is_some() {
             // names are static per model; allocation only when building the table
-            let name = if want_info { format!("Pressure {}", n.name) } else { String::new() };
-            let key = if want_info { format!("p_{}", n.name) } else { String::new() };
-            s(&name, &key, "Pa", "bar", BAR, "node pressure (gauge)", hp[i]);
+            let name = if want_info {
+                format!("Pressure {}", n.name)
+            } else {
+                String::new()
+            };
+            let key = if want_info {
+                format!("p_{}", n.name)
+            } else {
+                String::new()
+            };
+            s(
+                &name,
+                &key,
+                "Pa",
+                "bar",
+                BAR,
+                "node pressure (gauge)",
+                hp[i],
+            );
         }
     }
-    s("Valve P press", "valve_p_press", "Pa", "bar", BAR, "luffing valve inlet (after meter-in compensator)", hp[m.roles.valve_p]);
-    s("Accumulator pressure", "acc_press", "Pa", "bar", BAR, "accumulator gas pressure", o.p_acc);
-    s("Accumulator gas volume", "acc_gas_volume", "m3", "l", LITRE, "gas volume of the accumulator bank", o.v_gas);
-    s("Accumulator fluid volume", "acc_fluid_volume", "m3", "l", LITRE, "fluid volume stored in the accumulator bank", o.v_fluid);
-    s("Spool position", "spool", "-", "%", PCT, "luffing valve spool position", o.spool);
-    s("Pump displacement", "pump_displacement", "-", "%", PCT, "pump displacement fraction", o.swash);
-    s("Flow pump", "q_pump", "m3/s", "l/min", LPM, "pump delivery", o.q_pump);
-    s("Flow accumulator", "q_acc", "m3/s", "l/min", LPM, "accumulator discharge (positive out)", o.q_acc);
-    s("Flow valve PA", "q_valve_pa", "m3/s", "l/min", LPM, "valve edge P→A", o.q_edges[0]);
-    s("Flow valve AT", "q_valve_at", "m3/s", "l/min", LPM, "valve edge A→T", o.q_edges[2]);
-    s("Power pump", "power_pump", "W", "kW", KW, "pump hydraulic power", o.p_pump);
-    s("Power accumulator", "power_acc", "W", "kW", KW, "accumulator hydraulic power (positive discharging)", o.p_accu);
-    s("Power telescoping", "power_tls", "W", "kW", KW, "telescoping winch power", o.p_tls);
-    s("Power slewing", "power_slew", "W", "kW", KW, "slewing power", o.p_slew);
-    s("Power total", "power_total", "W", "kW", KW, "pump + accumulator + |telescoping| + |slewing|", o.p_total());
-    s("Power luffing cylinder", "power_cyl", "W", "kW", KW, "mechanical power into the luffing pistons F·v", o.p_cyl);
-    s("Power losses", "power_loss", "W", "kW", KW, "power dissipated in the luffing circuit's restrictions", o.p_loss);
+    s(
+        "Valve P press",
+        "valve_p_press",
+        "Pa",
+        "bar",
+        BAR,
+        "luffing valve inlet (after meter-in compensator)",
+        hp[m.roles.valve_p],
+    );
+    s(
+        "Accumulator pressure",
+        "acc_press",
+        "Pa",
+        "bar",
+        BAR,
+        "accumulator gas pressure",
+        o.p_acc,
+    );
+    s(
+        "Accumulator gas volume",
+        "acc_gas_volume",
+        "m3",
+        "l",
+        LITRE,
+        "gas volume of the accumulator bank",
+        o.v_gas,
+    );
+    s(
+        "Accumulator fluid volume",
+        "acc_fluid_volume",
+        "m3",
+        "l",
+        LITRE,
+        "fluid volume stored in the accumulator bank",
+        o.v_fluid,
+    );
+    s(
+        "Spool position",
+        "spool",
+        "-",
+        "%",
+        PCT,
+        "luffing valve spool position",
+        o.spool,
+    );
+    s(
+        "Pump displacement",
+        "pump_displacement",
+        "-",
+        "%",
+        PCT,
+        "pump displacement fraction",
+        o.swash,
+    );
+    s(
+        "Flow pump",
+        "q_pump",
+        "m3/s",
+        "l/min",
+        LPM,
+        "pump delivery",
+        o.q_pump,
+    );
+    s(
+        "Flow accumulator",
+        "q_acc",
+        "m3/s",
+        "l/min",
+        LPM,
+        "accumulator discharge (positive out)",
+        o.q_acc,
+    );
+    s(
+        "Flow valve PA",
+        "q_valve_pa",
+        "m3/s",
+        "l/min",
+        LPM,
+        "valve edge P→A",
+        o.q_edges[0],
+    );
+    s(
+        "Flow valve AT",
+        "q_valve_at",
+        "m3/s",
+        "l/min",
+        LPM,
+        "valve edge A→T",
+        o.q_edges[2],
+    );
+    s(
+        "Power pump",
+        "power_pump",
+        "W",
+        "kW",
+        KW,
+        "pump hydraulic power",
+        o.p_pump,
+    );
+    s(
+        "Power accumulator",
+        "power_acc",
+        "W",
+        "kW",
+        KW,
+        "accumulator hydraulic power (positive discharging)",
+        o.p_accu,
+    );
+    s(
+        "Power telescoping",
+        "power_tls",
+        "W",
+        "kW",
+        KW,
+        "telescoping winch power",
+        o.p_tls,
+    );
+    s(
+        "Power slewing",
+        "power_slew",
+        "W",
+        "kW",
+        KW,
+        "slewing power",
+        o.p_slew,
+    );
+    s(
+        "Power total",
+        "power_total",
+        "W",
+        "kW",
+        KW,
+        "pump + accumulator + |telescoping| + |slewing|",
+        o.p_total(),
+    );
+    s(
+        "Power luffing cylinder",
+        "power_cyl",
+        "W",
+        "kW",
+        KW,
+        "mechanical power into the luffing pistons F·v",
+        o.p_cyl,
+    );
+    s(
+        "Power losses",
+        "power_loss",
+        "W",
+        "kW",
+        KW,
+        "power dissipated in the luffing circuit's restrictions",
+        o.p_loss,
+    );
 }
 
 /// The signal table of a model.
 pub fn table(m: &Model, d: &Data, o: &Outputs) -> Vec<SignalInfo> {
     let mut v = Vec::new();
-    visit(m, d, o, true, &mut |i, _| v.push(i.expect("info requested")));
+    visit(m, d, o, true, &mut |i, _| {
+        v.push(i.expect("info requested"))
+    });
     v
 }
 

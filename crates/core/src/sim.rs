@@ -45,14 +45,41 @@ pub struct PlantAux {
 }
 
 /// Evaluates the plant derivative `dx = f(t, x)` for held inputs.
-pub fn rhs(m: &Model, inp: &PlantInputs, t: f64, x: &[f64], dx: &mut [f64], hyd: &mut HydScratch, mech: &mut MechWork, audit: bool) -> PlantAux {
+pub fn rhs(
+    m: &Model,
+    inp: &PlantInputs,
+    t: f64,
+    x: &[f64],
+    dx: &mut [f64],
+    hyd: &mut HydScratch,
+    mech: &mut MechWork,
+    audit: bool,
+) -> PlantAux {
     let mp = &m.mech;
-    let (th, thd, s, sd, u, psi, psid) = (x[sx::THETA], x[sx::THETA_D], x[sx::S], x[sx::S_D], x[sx::U], x[sx::PSI], x[sx::PSI_D]);
+    let (th, thd, s, sd, u, psi, psid) = (
+        x[sx::THETA],
+        x[sx::THETA_D],
+        x[sx::S],
+        x[sx::S_D],
+        x[sx::U],
+        x[sx::PSI],
+        x[sx::PSI_D],
+    );
     let g = mp.geometry.at(th);
     let xc = g.k - mp.cyl_closed_length;
     let vc = g.arm * thd;
     let cmds = [inp.luff_cmd];
-    m.luffing.eval(x, &HydInputs { actuator_pos: &[xc], actuator_vel: &[vc], commands: &cmds }, hyd, dx, audit);
+    m.luffing.eval(
+        x,
+        &HydInputs {
+            actuator_pos: &[xc],
+            actuator_vel: &[vc],
+            commands: &cmds,
+        },
+        hyd,
+        dx,
+        audit,
+    );
     let f_hyd = m.luffing.cylinder_force(hyd, m.roles.cylinder);
     let f_other = mp.cyl_friction.force(vc) + mp.cyl_stop.force(xc, vc, 0.0, mp.cyl_stroke);
     let (tf, tr) = mp.ropes.tensions(s, sd, u, inp.drum_speed);
@@ -62,10 +89,21 @@ pub fn rhs(m: &Model, inp: &PlantInputs, t: f64, x: &[f64], dx: &mut [f64], hyd:
         Mode::Quayside => BaseMotion::still(m.gravity),
         Mode::Offshore => {
             let pose = m.excitation.eval(t);
-            pose.base_motion(&Vector3::from(m.plc.mru_point), &Vector3::from(m.plc.equipment_point), m.gravity)
+            pose.base_motion(
+                &Vector3::from(m.plc.mru_point),
+                &Vector3::from(m.plc.equipment_point),
+                m.gravity,
+            )
         }
     };
-    let qdd = mp.accelerations([psi, th, s], [psid, thd, sd], &base, [m.active[0], m.active[1], m.active[2]], [0.0, q_th, q_s], mech);
+    let qdd = mp.accelerations(
+        [psi, th, s],
+        [psid, thd, sd],
+        &base,
+        [m.active[0], m.active[1], m.active[2]],
+        [0.0, q_th, q_s],
+        mech,
+    );
     dx[sx::THETA] = thd;
     dx[sx::THETA_D] = qdd[1];
     dx[sx::S] = sd;
@@ -73,7 +111,13 @@ pub fn rhs(m: &Model, inp: &PlantInputs, t: f64, x: &[f64], dx: &mut [f64], hyd:
     dx[sx::U] = inp.drum_speed;
     dx[sx::PSI] = psid;
     dx[sx::PSI_D] = qdd[0];
-    PlantAux { cyl_pos: xc, cyl_vel: vc, cyl_force: f_hyd, cyl_other: f_other, ropes: (tf, tr) }
+    PlantAux {
+        cyl_pos: xc,
+        cyl_vel: vc,
+        cyl_force: f_hyd,
+        cyl_other: f_other,
+        ropes: (tf, tr),
+    }
 }
 
 impl Data {
@@ -110,7 +154,12 @@ impl Data {
         let g = mp.geometry.at(th);
         let cyl = match &m.luffing.elements[m.roles.cylinder] {
             Element::Cylinder(c) => c.clone(),
-            _ => return Err(Error::InvalidParameter { key: "hydraulics.roles.cylinder".into(), reason: "is not a cylinder".into() }),
+            _ => {
+                return Err(Error::InvalidParameter {
+                    key: "hydraulics.roles.cylinder".into(),
+                    reason: "is not a cylinder".into(),
+                })
+            }
         };
         let p_rod = match m.luffing.nodes[cyl.b].init {
             NodeInit::Pressure(p) => p,
@@ -178,9 +227,21 @@ impl Data {
 
     /// Evaluates the right-hand side at the current state into the scratch (for outputs).
     pub(crate) fn eval_aux(&mut self, m: &Model, audit: bool) -> PlantAux {
-        let inp = PlantInputs { luff_cmd: self.applied.luff, drum_speed: self.drum_speed };
+        let inp = PlantInputs {
+            luff_cmd: self.applied.luff,
+            drum_speed: self.drum_speed,
+        };
         let mut dx = std::mem::take(&mut self.dx);
-        let aux = rhs(m, &inp, self.time, &self.x, &mut dx, &mut self.hyd, &mut self.mech, audit);
+        let aux = rhs(
+            m,
+            &inp,
+            self.time,
+            &self.x,
+            &mut dx,
+            &mut self.hyd,
+            &mut self.mech,
+            audit,
+        );
         self.dx = dx;
         aux
     }
@@ -203,10 +264,26 @@ impl Data {
         let mut f = |tt: f64, x: &[f64], dx: &mut [f64]| {
             rhs(m, &inp, tt, x, dx, hyd, mech, false);
         };
-        solver::step(&mut f, t, dt, &mut self.x, &mut self.solver, &m.atol, &m.opt.newton).map_err(|e| Error::Diverged {
+        solver::step(
+            &mut f,
+            t,
+            dt,
+            &mut self.x,
+            &mut self.solver,
+            &m.atol,
+            &m.opt.newton,
+        )
+        .map_err(|e| Error::Diverged {
             time: t + dt,
             signal: m.state_name(e.state),
-            reason: if e.non_finite { "state became NaN or infinite".into() } else { format!("Newton iteration did not converge (weighted update {:.3e})", e.residual) },
+            reason: if e.non_finite {
+                "state became NaN or infinite".into()
+            } else {
+                format!(
+                    "Newton iteration did not converge (weighted update {:.3e})",
+                    e.residual
+                )
+            },
         })?;
         self.step += 1;
         self.time = self.step as f64 * dt;
@@ -237,14 +314,21 @@ pub fn step_begin(m: &Model, d: &mut Data) {
     }
     let cmd = d.applied.tls * m.tls_drive.max_speed;
     let n = d.tls_delay.len();
-    d.drum_speed = if m.tls_drive.delay_steps == 0 { cmd } else { d.tls_delay[d.tls_delay_pos] };
+    d.drum_speed = if m.tls_drive.delay_steps == 0 {
+        cmd
+    } else {
+        d.tls_delay[d.tls_delay_pos]
+    };
     d.tls_delay[d.tls_delay_pos] = cmd;
     d.tls_delay_pos = (d.tls_delay_pos + 1) % n;
 }
 
 /// Second half of a step: integrate the plant from t to t + dt.
 pub fn step_end(m: &Model, d: &mut Data) -> Result<()> {
-    let inp = PlantInputs { luff_cmd: d.applied.luff, drum_speed: d.drum_speed };
+    let inp = PlantInputs {
+        luff_cmd: d.applied.luff,
+        drum_speed: d.drum_speed,
+    };
     d.integrate(m, inp)
 }
 

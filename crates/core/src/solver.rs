@@ -135,7 +135,11 @@ fn newton(
         factor(st, gh);
     }
     let mut prev = f64::INFINITY;
-    let mut last = SolveFailure { state: 0, residual: f64::INFINITY, non_finite: false };
+    let mut last = SolveFailure {
+        state: 0,
+        residual: f64::INFINITY,
+        non_finite: false,
+    };
     for _ in 0..opt.max_iter {
         residual(f, t1, gh, c, y, st);
         let lu = st.lu.as_ref().expect("factorised above");
@@ -148,7 +152,11 @@ fn newton(
             finite &= y[i].is_finite();
         }
         let (norm, worst) = wrms(st.rhs.as_slice(), y, atol, opt.rtol);
-        last = SolveFailure { state: worst, residual: norm, non_finite: !finite };
+        last = SolveFailure {
+            state: worst,
+            residual: norm,
+            non_finite: !finite,
+        };
         if !finite {
             break;
         }
@@ -193,7 +201,11 @@ fn newton(
             lambda *= 0.5;
         }
         let _ = g_start;
-        last = SolveFailure { state: worst, residual: dnorm, non_finite: !accepted };
+        last = SolveFailure {
+            state: worst,
+            residual: dnorm,
+            non_finite: !accepted,
+        };
         if !accepted {
             y.copy_from_slice(&base);
             break;
@@ -207,7 +219,14 @@ fn newton(
 }
 
 /// Fills `st.rhs` with −G(y) = −(y − c − γh·f(t1, y)).
-fn residual(f: &mut dyn FnMut(f64, &[f64], &mut [f64]), t1: f64, gh: f64, c: &[f64], y: &[f64], st: &mut SolverState) {
+fn residual(
+    f: &mut dyn FnMut(f64, &[f64], &mut [f64]),
+    t1: f64,
+    gh: f64,
+    c: &[f64],
+    y: &[f64],
+    st: &mut SolverState,
+) {
     f(t1, y, &mut st.f1);
     st.stats.rhs_evals += 1;
     st.stats.newton_iters += 1;
@@ -226,7 +245,13 @@ fn factor(st: &mut SolverState, gh: f64) {
     st.lu_gamma_h = gh;
 }
 
-fn jacobian(f: &mut dyn FnMut(f64, &[f64], &mut [f64]), t: f64, y: &mut [f64], st: &mut SolverState, atol: &[f64]) {
+fn jacobian(
+    f: &mut dyn FnMut(f64, &[f64], &mut [f64]),
+    t: f64,
+    y: &mut [f64],
+    st: &mut SolverState,
+    atol: &[f64],
+) {
     let n = y.len();
     f(t, y, &mut st.f0);
     for j in 0..n {
@@ -313,7 +338,10 @@ mod tests {
     use super::*;
 
     fn opts() -> NewtonOptions {
-        NewtonOptions { max_iter: 5, rtol: 1e-9 }
+        NewtonOptions {
+            max_iter: 5,
+            rtol: 1e-9,
+        }
     }
 
     #[test]
@@ -328,7 +356,16 @@ mod tests {
             };
             let n = (2.0 / h).round() as usize;
             for i in 0..n {
-                step(&mut f, i as f64 * h, h, &mut x, &mut st, &[1e-12, 1e-12], &opts()).unwrap();
+                step(
+                    &mut f,
+                    i as f64 * h,
+                    h,
+                    &mut x,
+                    &mut st,
+                    &[1e-12, 1e-12],
+                    &opts(),
+                )
+                .unwrap();
             }
             (x[0] - 2.0f64.cos()).abs()
         };

@@ -51,10 +51,16 @@ impl MonotoneTable {
                 return Err(TableError::NonFinite(i));
             }
             if i > 0 && x[i] <= x[i - 1] {
-                return Err(TableError::NotIncreasing { axis: "x", index: i });
+                return Err(TableError::NotIncreasing {
+                    axis: "x",
+                    index: i,
+                });
             }
             if i > 0 && y[i] <= y[i - 1] {
-                return Err(TableError::NotIncreasing { axis: "y", index: i });
+                return Err(TableError::NotIncreasing {
+                    axis: "y",
+                    index: i,
+                });
             }
         }
         Ok(Self { x, y })
@@ -114,7 +120,10 @@ mod tests {
 
     #[test]
     fn refuses_bad_tables() {
-        assert!(matches!(MonotoneTable::new(vec![0.0], vec![0.0]), Err(TableError::TooShort(1))));
+        assert!(matches!(
+            MonotoneTable::new(vec![0.0], vec![0.0]),
+            Err(TableError::TooShort(1))
+        ));
         assert!(MonotoneTable::new(vec![0.0, 0.0], vec![0.0, 1.0]).is_err());
         assert!(MonotoneTable::new(vec![0.0, 1.0], vec![1.0, 0.5]).is_err());
         assert!(MonotoneTable::new(vec![0.0, f64::NAN], vec![0.0, 1.0]).is_err());

@@ -64,7 +64,11 @@ fn convert(v: &toml::de::DeValue, span: Range<usize>) -> Result<Node, String> {
         D::String(s) => Val::Str(s.to_string()),
         D::Integer(i) => {
             let s = i.as_str().replace('_', "");
-            let n = if i.radix() == 10 { s.parse::<i64>().map_err(|e| e.to_string())? } else { i64::from_str_radix(&s, i.radix()).map_err(|e| e.to_string())? };
+            let n = if i.radix() == 10 {
+                s.parse::<i64>().map_err(|e| e.to_string())?
+            } else {
+                i64::from_str_radix(&s, i.radix()).map_err(|e| e.to_string())?
+            };
             Val::Num(n as f64)
         }
         D::Float(f) => {
@@ -79,8 +83,16 @@ fn convert(v: &toml::de::DeValue, span: Range<usize>) -> Result<Node, String> {
         }
         D::Boolean(b) => Val::Bool(*b),
         D::Datetime(_) => return Err("dates are not used in these files".into()),
-        D::Array(a) => Val::Arr(a.iter().map(|e| convert(e.get_ref(), e.span())).collect::<Result<_, _>>()?),
-        D::Table(t) => Val::Tab(t.iter().map(|(k, v)| Ok((k.get_ref().to_string(), convert(v.get_ref(), v.span())?))).collect::<Result<_, String>>()?),
+        D::Array(a) => Val::Arr(
+            a.iter()
+                .map(|e| convert(e.get_ref(), e.span()))
+                .collect::<Result<_, _>>()?,
+        ),
+        D::Table(t) => Val::Tab(
+            t.iter()
+                .map(|(k, v)| Ok((k.get_ref().to_string(), convert(v.get_ref(), v.span())?)))
+                .collect::<Result<_, String>>()?,
+        ),
     };
     Ok(Node { val, span })
 }
@@ -90,24 +102,55 @@ impl Doc {
     pub fn parse(text: &str, file: &str, dir: &Path) -> Result<Doc, FileError> {
         let parsed = toml::de::DeTable::parse(text).map_err(|e| {
             let line = e.span().map(|s| line_of(text, s.start)).unwrap_or(0);
-            FileError { file: file.into(), line, key: "(syntax)".into(), message: e.message().trim().to_string() }
+            FileError {
+                file: file.into(),
+                line,
+                key: "(syntax)".into(),
+                message: e.message().trim().to_string(),
+            }
         })?;
         let span = parsed.span();
-        let root = convert(&toml::de::DeValue::Table(parsed.into_inner()), span).map_err(|m| FileError { file: file.into(), line: 0, key: "(syntax)".into(), message: m })?;
-        Ok(Doc { file: file.into(), dir: dir.to_path_buf(), text: text.into(), root, used: RefCell::new(BTreeSet::new()) })
+        let root = convert(&toml::de::DeValue::Table(parsed.into_inner()), span).map_err(|m| {
+            FileError {
+                file: file.into(),
+                line: 0,
+                key: "(syntax)".into(),
+                message: m,
+            }
+        })?;
+        Ok(Doc {
+            file: file.into(),
+            dir: dir.to_path_buf(),
+            text: text.into(),
+            root,
+            used: RefCell::new(BTreeSet::new()),
+        })
     }
 
     /// Reads and parses a file.
     pub fn read(path: &Path) -> Result<Doc, FileError> {
-        let text = std::fs::read_to_string(path).map_err(|e| FileError { file: path.display().to_string(), line: 0, key: "(file)".into(), message: format!("cannot read: {e}") })?;
+        let text = std::fs::read_to_string(path).map_err(|e| FileError {
+            file: path.display().to_string(),
+            line: 0,
+            key: "(file)".into(),
+            message: format!("cannot read: {e}"),
+        })?;
         let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
         Doc::parse(&text, &path.display().to_string(), &dir)
     }
 
     /// An error at `key` (line of the key if present).
     pub fn err(&self, key: &str, message: impl Into<String>) -> FileError {
-        let line = self.find(key).map(|n| line_of(&self.text, n.span.start)).unwrap_or(0);
-        FileError { file: self.file.clone(), line, key: key.into(), message: message.into() }
+        let line = self
+            .find(key)
+            .map(|n| line_of(&self.text, n.span.start))
+            .unwrap_or(0);
+        FileError {
+            file: self.file.clone(),
+            line,
+            key: key.into(),
+            message: message.into(),
+        }
     }
 
     /// The node at dotted `key` ("a.b.c"; array elements as "a.b[2]").
@@ -115,7 +158,10 @@ impl Doc {
         let mut cur = &self.root;
         for part in key.split('.') {
             let (name, idx) = match part.find('[') {
-                Some(i) => (&part[..i], part[i + 1..part.len() - 1].parse::<usize>().ok()),
+                Some(i) => (
+                    &part[..i],
+                    part[i + 1..part.len() - 1].parse::<usize>().ok(),
+                ),
                 None => (part, None),
             };
             if !name.is_empty() {
@@ -141,7 +187,11 @@ impl Doc {
             Some(i) => (&key[..i], &key[i + 1..]),
             None => ("", key),
         };
-        let target = if parent.is_empty() { Some(&mut self.root) } else { find_mut(&mut self.root, parent) };
+        let target = if parent.is_empty() {
+            Some(&mut self.root)
+        } else {
+            find_mut(&mut self.root, parent)
+        };
         match target.map(|n| &mut n.val) {
             Some(Val::Tab(t)) => {
                 if let Some(slot) = t.iter_mut().find(|(k, _)| k == last) {
@@ -186,7 +236,15 @@ impl Doc {
                 let value = value.ok_or_else(|| self.err(key, "missing `value` (a number)"))?;
                 (value, unit.unwrap_or_else(|| dim.si().to_string()))
             }
-            _ => return Err(self.err(key, format!("expected a number in {} or {{ value, unit, source }}", dim.si()))),
+            _ => {
+                return Err(self.err(
+                    key,
+                    format!(
+                        "expected a number in {} or {{ value, unit, source }}",
+                        dim.si()
+                    ),
+                ))
+            }
         };
         if !v.is_finite() {
             return Err(self.err(key, "must be a finite number"));
@@ -197,7 +255,12 @@ impl Doc {
     /// A required number in SI.
     pub fn num(&self, key: &str, dim: Dim) -> Result<f64, FileError> {
         self.mark(key);
-        let n = self.find(key).ok_or_else(|| self.err(key, format!("missing required parameter (a number in {})", dim.si())))?;
+        let n = self.find(key).ok_or_else(|| {
+            self.err(
+                key,
+                format!("missing required parameter (a number in {})", dim.si()),
+            )
+        })?;
         self.number_of(key, n, dim)
     }
 
@@ -233,7 +296,15 @@ impl Doc {
     /// A vector of numbers in SI, of length `n` (a plain array, or `{ value = [..], unit }`).
     pub fn vec(&self, key: &str, dim: Dim, n: usize) -> Result<Vec<f64>, FileError> {
         self.mark(key);
-        let node = self.find(key).ok_or_else(|| self.err(key, format!("missing required parameter (an array of {n} numbers in {})", dim.si())))?;
+        let node = self.find(key).ok_or_else(|| {
+            self.err(
+                key,
+                format!(
+                    "missing required parameter (an array of {n} numbers in {})",
+                    dim.si()
+                ),
+            )
+        })?;
         let (items, unit) = match &node.val {
             Val::Arr(a) => (a.clone(), dim.si().to_string()),
             Val::Tab(t) => {
@@ -244,10 +315,15 @@ impl Doc {
                         ("value", Val::Arr(a)) => items = Some(a.clone()),
                         ("unit", Val::Str(s)) => unit = s.clone(),
                         ("source", _) | ("note", _) => {}
-                        (other, _) => return Err(self.err(key, format!("unexpected field `{other}`"))),
+                        (other, _) => {
+                            return Err(self.err(key, format!("unexpected field `{other}`")))
+                        }
                     }
                 }
-                (items.ok_or_else(|| self.err(key, "missing `value` (an array)"))?, unit)
+                (
+                    items.ok_or_else(|| self.err(key, "missing `value` (an array)"))?,
+                    unit,
+                )
             }
             _ => return Err(self.err(key, format!("expected an array of {n} numbers"))),
         };
@@ -315,13 +391,23 @@ impl Doc {
         let used = self.used.borrow();
         let mut stack = vec![(String::new(), &self.root)];
         while let Some((path, n)) = stack.pop() {
-            if !path.is_empty() && used.iter().any(|u| u == &path || path.starts_with(&format!("{u}.")) || path.starts_with(&format!("{u}["))) {
+            if !path.is_empty()
+                && used.iter().any(|u| {
+                    u == &path
+                        || path.starts_with(&format!("{u}."))
+                        || path.starts_with(&format!("{u}["))
+                })
+            {
                 continue;
             }
             match &n.val {
                 Val::Tab(t) => {
                     for (k, c) in t.iter().rev() {
-                        let p = if path.is_empty() { k.clone() } else { format!("{path}.{k}") };
+                        let p = if path.is_empty() {
+                            k.clone()
+                        } else {
+                            format!("{path}.{k}")
+                        };
                         stack.push((p, c));
                     }
                 }
@@ -331,7 +417,12 @@ impl Doc {
                     }
                 }
                 _ => {
-                    return Err(FileError { file: self.file.clone(), line: line_of(&self.text, n.span.start), key: path.clone(), message: "unknown key (misspelt, or not used by this model)".into() });
+                    return Err(FileError {
+                        file: self.file.clone(),
+                        line: line_of(&self.text, n.span.start),
+                        key: path.clone(),
+                        message: "unknown key (misspelt, or not used by this model)".into(),
+                    });
                 }
             }
         }
@@ -343,7 +434,12 @@ fn find_mut<'a>(root: &'a mut Node, key: &str) -> Option<&'a mut Node> {
     let mut cur = root;
     for part in key.split('.') {
         let (name, idx) = match part.find('[') {
-            Some(i) => (&part[..i], part[i + 1..part.len().saturating_sub(1)].parse::<usize>().ok()),
+            Some(i) => (
+                &part[..i],
+                part[i + 1..part.len().saturating_sub(1)]
+                    .parse::<usize>()
+                    .ok(),
+            ),
             None => (part, None),
         };
         if !name.is_empty() {
@@ -364,5 +460,9 @@ fn find_mut<'a>(root: &'a mut Node, key: &str) -> Option<&'a mut Node> {
 
 /// 1-based line number of byte offset `pos`.
 pub fn line_of(text: &str, pos: usize) -> usize {
-    text[..pos.min(text.len())].bytes().filter(|&b| b == b'\n').count() + 1
+    text[..pos.min(text.len())]
+        .bytes()
+        .filter(|&b| b == b'\n')
+        .count()
+        + 1
 }

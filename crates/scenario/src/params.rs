@@ -3,8 +3,13 @@
 use crate::doc::{Doc, FileError};
 use crate::units::Dim;
 use gw_core::fluid::Fluid;
-use gw_core::hydraulics::{Accumulator, Circuit, Compensator, Cylinder, Edge, EdgeKind, Element, Node, NodeInit, OrificeLaw, PressureValve, Pump, Valve43};
-use gw_core::mechanics::{geometry::LuffGeometry, CylinderBodies, EndStop, Friction, MechParams, RigidBody, Ropes};
+use gw_core::hydraulics::{
+    Accumulator, Circuit, Compensator, Cylinder, Edge, EdgeKind, Element, Node, NodeInit,
+    OrificeLaw, PressureValve, Pump, Valve43,
+};
+use gw_core::mechanics::{
+    geometry::LuffGeometry, CylinderBodies, EndStop, Friction, MechParams, RigidBody, Ropes,
+};
 use gw_core::model::{Ambient, Roles};
 use gw_core::table::MonotoneTable;
 
@@ -64,7 +69,11 @@ fn v3(d: &Doc, k: &str, dim: Dim) -> Result<[f64; 3], FileError> {
 }
 
 fn body(d: &Doc, k: &str) -> Result<RigidBody, FileError> {
-    Ok(RigidBody { mass: d.pos(&format!("{k}.mass"), Dim::Mass)?, cog: v3(d, &format!("{k}.cog"), Dim::Length)?, inertia: v3(d, &format!("{k}.inertia"), Dim::Inertia)? })
+    Ok(RigidBody {
+        mass: d.pos(&format!("{k}.mass"), Dim::Mass)?,
+        cog: v3(d, &format!("{k}.cog"), Dim::Length)?,
+        inertia: v3(d, &format!("{k}.inertia"), Dim::Inertia)?,
+    })
 }
 
 fn friction(d: &Doc, k: &str) -> Result<Friction, FileError> {
@@ -88,7 +97,10 @@ pub fn fluid(d: &Doc, name: &str) -> Result<Fluid, FileError> {
     let k = format!("fluids.{name}");
     if !d.has(&k) {
         let known = d.keys("fluids").join(", ");
-        return Err(d.err("hydraulics.luffing.fluid", format!("unknown fluid `{name}` (defined: {known})")));
+        return Err(d.err(
+            "hydraulics.luffing.fluid",
+            format!("unknown fluid `{name}` (defined: {known})"),
+        ));
     }
     Ok(Fluid {
         name: name.into(),
@@ -109,8 +121,14 @@ pub fn gangway(d: &Doc) -> Result<Gangway, FileError> {
     let l = "mechanics.luffing";
     let rod_pin = d.vec(&format!("{l}.rod_pin"), Dim::Length, 2)?;
     let geometry = LuffGeometry {
-        hinge: [d.num(&format!("{l}.hinge_x"), Dim::Length)?, d.num(&format!("{l}.hinge_z"), Dim::Length)?],
-        bottom_pin: [d.num(&format!("{l}.bottom_pin_x"), Dim::Length)?, d.num(&format!("{l}.bottom_pin_z"), Dim::Length)?],
+        hinge: [
+            d.num(&format!("{l}.hinge_x"), Dim::Length)?,
+            d.num(&format!("{l}.hinge_z"), Dim::Length)?,
+        ],
+        bottom_pin: [
+            d.num(&format!("{l}.bottom_pin_x"), Dim::Length)?,
+            d.num(&format!("{l}.bottom_pin_z"), Dim::Length)?,
+        ],
         rod_pin: [rod_pin[0], rod_pin[1]],
     };
     let c = "mechanics.luffing_cylinders";
@@ -157,7 +175,10 @@ pub fn gangway(d: &Doc) -> Result<Gangway, FileError> {
     let lim = |key: &str, dim| -> Result<[f64; 2], FileError> {
         let v = d.vec(&format!("{k}.{key}"), dim, 2)?;
         if v[0] >= v[1] {
-            return Err(d.err(&format!("{k}.{key}"), "lower limit must be below the upper limit"));
+            return Err(d.err(
+                &format!("{k}.{key}"),
+                "lower limit must be below the upper limit",
+            ));
         }
         Ok([v[0], v[1]])
     };
@@ -165,8 +186,16 @@ pub fn gangway(d: &Doc) -> Result<Gangway, FileError> {
         scan_time: d.pos(&format!("{k}.scan_time"), Dim::Time)?,
         latency_scans: d.nonneg(&format!("{k}.output_latency_scans"), Dim::Dimensionless)? as u32,
         amc_on_time: d.nonneg(&format!("{k}.amc_on_time"), Dim::Time)?,
-        luff: [d.nonneg(&format!("{k}.luffing_kp"), Dim::PerSecond)?, d.nonneg(&format!("{k}.luffing_ki"), Dim::PerSecond2)?, d.nonneg(&format!("{k}.luffing_kd"), Dim::Dimensionless)?],
-        tls: [d.nonneg(&format!("{k}.telescoping_kp"), Dim::PerSecond)?, d.nonneg(&format!("{k}.telescoping_ki"), Dim::PerSecond2)?, d.nonneg(&format!("{k}.telescoping_kd"), Dim::Dimensionless)?],
+        luff: [
+            d.nonneg(&format!("{k}.luffing_kp"), Dim::PerSecond)?,
+            d.nonneg(&format!("{k}.luffing_ki"), Dim::PerSecond2)?,
+            d.nonneg(&format!("{k}.luffing_kd"), Dim::Dimensionless)?,
+        ],
+        tls: [
+            d.nonneg(&format!("{k}.telescoping_kp"), Dim::PerSecond)?,
+            d.nonneg(&format!("{k}.telescoping_ki"), Dim::PerSecond2)?,
+            d.nonneg(&format!("{k}.telescoping_kd"), Dim::Dimensionless)?,
+        ],
         tf: d.pos(&format!("{k}.derivative_filter"), Dim::Time)?,
         tf_in: d.nonneg(&format!("{k}.error_filter"), Dim::Time)?,
         luff_limits: lim("luffing_limits", Dim::Angle)?,
@@ -211,28 +240,59 @@ pub fn circuit(d: &Doc, k: &str) -> Result<(Circuit, Roles), FileError> {
         let nk = format!("{k}.nodes[{i}]");
         let name = d.str(&format!("{nk}.name"))?;
         if nodes.iter().any(|n: &Node| n.name == name) {
-            return Err(d.err(&format!("{nk}.name"), format!("node `{name}` is defined twice")));
+            return Err(d.err(
+                &format!("{nk}.name"),
+                format!("node `{name}` is defined twice"),
+            ));
         }
         if d.bool_or(&format!("{nk}.tank"), false)? {
-            nodes.push(Node { name, volume: 0.0, fixed_pressure: Some(d.num(&format!("{nk}.pressure"), Dim::Pressure)?), init: NodeInit::Pressure(0.0) });
+            nodes.push(Node {
+                name,
+                volume: 0.0,
+                fixed_pressure: Some(d.num(&format!("{nk}.pressure"), Dim::Pressure)?),
+                init: NodeInit::Pressure(0.0),
+            });
             continue;
         }
         let init = if d.has(&format!("{nk}.init_above_load")) {
             NodeInit::LoadPlus(d.num(&format!("{nk}.init_above_load"), Dim::Pressure)?)
-        } else if matches!(d.find(&format!("{nk}.init")).map(|n| &n.val), Some(crate::doc::Val::Str(_))) {
+        } else if matches!(
+            d.find(&format!("{nk}.init")).map(|n| &n.val),
+            Some(crate::doc::Val::Str(_))
+        ) {
             let s = d.str(&format!("{nk}.init"))?;
             if s != "load" {
-                return Err(d.err(&format!("{nk}.init"), format!("expected a pressure or \"load\", got \"{s}\"")));
+                return Err(d.err(
+                    &format!("{nk}.init"),
+                    format!("expected a pressure or \"load\", got \"{s}\""),
+                ));
             }
             NodeInit::Load
         } else {
             NodeInit::Pressure(d.num(&format!("{nk}.init"), Dim::Pressure)?)
         };
-        nodes.push(Node { name, volume: d.pos(&format!("{nk}.volume"), Dim::Volume)?, fixed_pressure: None, init });
+        nodes.push(Node {
+            name,
+            volume: d.pos(&format!("{nk}.volume"), Dim::Volume)?,
+            fixed_pressure: None,
+            init,
+        });
     }
     let node = |key: &str| -> Result<usize, FileError> {
         let n = d.str(key)?;
-        nodes.iter().position(|x| x.name == n).ok_or_else(|| d.err(key, format!("no node called `{n}` (nodes: {})", nodes.iter().map(|x| x.name.as_str()).collect::<Vec<_>>().join(", "))))
+        nodes.iter().position(|x| x.name == n).ok_or_else(|| {
+            d.err(
+                key,
+                format!(
+                    "no node called `{n}` (nodes: {})",
+                    nodes
+                        .iter()
+                        .map(|x| x.name.as_str())
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
+            )
+        })
     };
     let area = |ek: &str, q: &str, dp: &str| -> Result<f64, FileError> {
         let qn = d.pos(&format!("{ek}.{q}"), Dim::Flow)?;
@@ -349,13 +409,26 @@ pub fn circuit(d: &Doc, k: &str) -> Result<(Circuit, Roles), FileError> {
             other => return Err(d.err(&format!("{ek}.type"), format!("unknown element type `{other}` (pump, relief, check, compensator, accumulator, valve43, cylinder)"))),
         };
         if elements.iter().any(|x: &Element| x.name() == e.name()) {
-            return Err(d.err(&format!("{ek}.name"), format!("element `{}` is defined twice", e.name())));
+            return Err(d.err(
+                &format!("{ek}.name"),
+                format!("element `{}` is defined twice", e.name()),
+            ));
         }
         elements.push(e);
     }
-    let find = |pred: &dyn Fn(&Element) -> bool, what: &str| -> Result<usize, FileError> { elements.iter().position(pred).ok_or_else(|| d.err(&format!("{k}.elements"), format!("the luffing circuit needs a {what}"))) };
+    let find = |pred: &dyn Fn(&Element) -> bool, what: &str| -> Result<usize, FileError> {
+        elements.iter().position(pred).ok_or_else(|| {
+            d.err(
+                &format!("{k}.elements"),
+                format!("the luffing circuit needs a {what}"),
+            )
+        })
+    };
     if cyl_count != 1 {
-        return Err(d.err(&format!("{k}.elements"), "the luffing circuit needs exactly one cylinder element"));
+        return Err(d.err(
+            &format!("{k}.elements"),
+            "the luffing circuit needs exactly one cylinder element",
+        ));
     }
     let cylinder = find(&|e| matches!(e, Element::Cylinder(_)), "cylinder")?;
     let pump = find(&|e| matches!(e, Element::Pump(_)), "pump")?;
@@ -370,21 +443,54 @@ pub fn circuit(d: &Doc, k: &str) -> Result<(Circuit, Roles), FileError> {
         _ => unreachable!(),
     };
     let valve_p = match &elements[valve] {
-        Element::Valve(v) => v.edges.iter().find(|(k, _)| *k == EdgeKind::PA).map(|(_, e)| e.from).unwrap_or(supply),
+        Element::Valve(v) => v
+            .edges
+            .iter()
+            .find(|(k, _)| *k == EdgeKind::PA)
+            .map(|(_, e)| e.from)
+            .unwrap_or(supply),
         _ => unreachable!(),
     };
     if nodes.iter().filter(|n| n.fixed_pressure.is_some()).count() == 0 {
-        return Err(d.err(&format!("{k}.nodes"), "the circuit needs a tank node (tank = true)"));
+        return Err(d.err(
+            &format!("{k}.nodes"),
+            "the circuit needs a tank node (tank = true)",
+        ));
     }
-    let circ = Circuit { name: k.rsplit('.').next().unwrap_or(k).into(), fluid: fl, law, nodes, elements, node_state: Vec::new(), elem_state: Vec::new(), n_states: 0 };
-    Ok((circ, Roles { supply, valve_p, cap, rod, pump, accumulator, valve, cylinder }))
+    let circ = Circuit {
+        name: k.rsplit('.').next().unwrap_or(k).into(),
+        fluid: fl,
+        law,
+        nodes,
+        elements,
+        node_state: Vec::new(),
+        elem_state: Vec::new(),
+        n_states: 0,
+    };
+    Ok((
+        circ,
+        Roles {
+            supply,
+            valve_p,
+            cap,
+            rod,
+            pump,
+            accumulator,
+            valve,
+            cylinder,
+        },
+    ))
 }
 
 fn count_arr(d: &Doc, key: &str) -> usize {
     use crate::doc::Val;
     match d.find(key).map(|n| &n.val) {
         Some(Val::Arr(a)) => a.len(),
-        Some(Val::Tab(t)) => t.iter().find(|(k, _)| k == "value").map(|(_, v)| if let Val::Arr(a) = &v.val { a.len() } else { 0 }).unwrap_or(0),
+        Some(Val::Tab(t)) => t
+            .iter()
+            .find(|(k, _)| k == "value")
+            .map(|(_, v)| if let Val::Arr(a) = &v.val { a.len() } else { 0 })
+            .unwrap_or(0),
         _ => 0,
     }
 }

@@ -61,7 +61,11 @@ pub fn spec(id_text: &str) -> Result<TestSpec, Error> {
     let mode = (id / 10_000) as u8;
     let actuator = ((id / 1000) % 10) as u8;
     let percent = id % 1000;
-    let k = SPEEDS.iter().position(|&s| s == percent).ok_or_else(|| bad(format!("test id {id}: speed {percent:03} is not one of 025, 050, 075, 100")))?;
+    let k = SPEEDS.iter().position(|&s| s == percent).ok_or_else(|| {
+        bad(format!(
+            "test id {id}: speed {percent:03} is not one of 025, 050, 075, 100"
+        ))
+    })?;
     let deg = std::f64::consts::PI / 180.0;
     let (speed, amplitude, duration) = match actuator {
         1 => ([0.25, 0.5, 0.75, 1.0][k], [2.0, 2.0, 2.0, 3.0][k], [640.0, 320.0, 210.0, 240.0][k]),
@@ -79,7 +83,15 @@ pub fn spec(id_text: &str) -> Result<TestSpec, Error> {
         }
         _ => return Err(bad(format!("test id {id}: actuator digit {actuator} must be 1 (telescoping), 2 (slewing) or 3 (luffing)"))),
     };
-    Ok(TestSpec { id, mode, actuator, percent, speed, amplitude, duration })
+    Ok(TestSpec {
+        id,
+        mode,
+        actuator,
+        percent,
+        speed,
+        amplitude,
+        duration,
+    })
 }
 
 /// The scenario of a test.
@@ -89,18 +101,57 @@ pub fn scenario(id_text: &str) -> Result<Scenario, Error> {
         return Err(Error::Test(format!("test id {}: slewing tests need the 3-D model (slewing drive), which this version does not have yet", t.id)));
     }
     let period = 2.0 * std::f64::consts::PI * t.amplitude / t.speed;
-    let a = if t.actuator == 3 && t.percent == 100 { 0.41 } else { 50.0 / t.duration };
-    let ramp = TanhRamp { a, b: std::f64::consts::PI, t_max: t.duration };
+    let a = if t.actuator == 3 && t.percent == 100 {
+        0.41
+    } else {
+        50.0 / t.duration
+    };
+    let ramp = TanhRamp {
+        a,
+        b: std::f64::consts::PI,
+        t_max: t.duration,
+    };
     let deg = std::f64::consts::PI / 180.0;
     let (sines, start, point, what) = match t.actuator {
         1 => {
             if t.mode == 1 {
-                (vec![Sine { dof: 1, amplitude: t.amplitude, period, phase: 0.0 }], Initial { slew: 90.0 * deg, luff: 0.0, stroke: 5.0 }, None, "telescoping")
+                (
+                    vec![Sine {
+                        dof: 1,
+                        amplitude: t.amplitude,
+                        period,
+                        phase: 0.0,
+                    }],
+                    Initial {
+                        slew: 90.0 * deg,
+                        luff: 0.0,
+                        stroke: 5.0,
+                    },
+                    None,
+                    "telescoping",
+                )
             } else {
                 let a = t.amplitude / 2f64.sqrt();
                 (
-                    vec![Sine { dof: 1, amplitude: a, period, phase: 0.0 }, Sine { dof: 2, amplitude: a, period, phase: 0.0 }],
-                    Initial { slew: 90.0 * deg, luff: 45.0 * deg, stroke: 5.0 },
+                    vec![
+                        Sine {
+                            dof: 1,
+                            amplitude: a,
+                            period,
+                            phase: 0.0,
+                        },
+                        Sine {
+                            dof: 2,
+                            amplitude: a,
+                            period,
+                            phase: 0.0,
+                        },
+                    ],
+                    Initial {
+                        slew: 90.0 * deg,
+                        luff: 45.0 * deg,
+                        stroke: 5.0,
+                    },
                     None,
                     "telescoping",
                 )
@@ -108,11 +159,30 @@ pub fn scenario(id_text: &str) -> Result<Scenario, Error> {
         }
         _ => {
             let stroke = if t.percent == 100 { 1.2 } else { 5.0 };
-            (vec![Sine { dof: 3, amplitude: t.amplitude, period, phase: 0.0 }], Initial { slew: 90.0 * deg, luff: 0.0, stroke }, Some([43.3, -0.58, 19.277]), "luffing")
+            (
+                vec![Sine {
+                    dof: 3,
+                    amplitude: t.amplitude,
+                    period,
+                    phase: 0.0,
+                }],
+                Initial {
+                    slew: 90.0 * deg,
+                    luff: 0.0,
+                    stroke,
+                },
+                Some([43.3, -0.58, 19.277]),
+                "luffing",
+            )
         }
     };
     Ok(Scenario {
-        name: format!("{} {what} {} % {}", t.id, t.percent, if t.mode == 1 { "PTM" } else { "CHM" }),
+        name: format!(
+            "{} {what} {} % {}",
+            t.id,
+            t.percent,
+            if t.mode == 1 { "PTM" } else { "CHM" }
+        ),
         params: ParamsSource::Builtin,
         overrides: Vec::new(),
         mode: Mode::Quayside,
@@ -121,11 +191,18 @@ pub fn scenario(id_text: &str) -> Result<Scenario, Error> {
         settle_time: 2.0,
         start,
         motion_point: point,
-        excitation: Excitation::Sines { sines, ramp: Some(ramp) },
+        excitation: Excitation::Sines {
+            sines,
+            ramp: Some(ramp),
+        },
         amc: true,
         amc_on_time: Some(0.0),
         gangway_mode: t.mode,
-        output: OutputSpec { log_interval: 0.02, parquet: false, plots: true },
+        output: OutputSpec {
+            log_interval: 0.02,
+            parquet: false,
+            plots: true,
+        },
         origin: format!("quayside {}", t.id),
     })
 }

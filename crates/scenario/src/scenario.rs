@@ -78,11 +78,18 @@ impl Scenario {
     /// The parameter document with the overrides applied.
     pub fn params_doc(&self) -> Result<Doc, Error> {
         let mut d = match &self.params {
-            ParamsSource::Builtin => Doc::parse(BUILTIN_PARAMS, BUILTIN_NAME, std::path::Path::new("."))?,
+            ParamsSource::Builtin => {
+                Doc::parse(BUILTIN_PARAMS, BUILTIN_NAME, std::path::Path::new("."))?
+            }
             ParamsSource::File(p) => Doc::read(p)?,
         };
         for (k, v) in &self.overrides {
-            d.set(k, v.clone()).map_err(|m| FileError { file: self.origin.clone(), line: 0, key: format!("overrides.\"{k}\""), message: m })?;
+            d.set(k, v.clone()).map_err(|m| FileError {
+                file: self.origin.clone(),
+                line: 0,
+                key: format!("overrides.\"{k}\""),
+                message: m,
+            })?;
         }
         Ok(d)
     }
@@ -106,13 +113,20 @@ pub fn read(path: &std::path::Path) -> Result<Scenario, Error> {
 
 /// Reads a scenario from a parsed document.
 pub fn from_doc(d: &Doc) -> Result<Scenario, Error> {
-    let name = d.str_opt("scenario.name")?.unwrap_or_else(|| "scenario".into());
+    let name = d
+        .str_opt("scenario.name")?
+        .unwrap_or_else(|| "scenario".into());
     let params = match d.str_opt("scenario.gangway")?.as_deref() {
         None | Some("builtin") => ParamsSource::Builtin,
         Some(p) => {
             let path = d.dir.join(p);
             if !path.exists() {
-                return Err(d.err("scenario.gangway", format!("parameter file `{}` does not exist", path.display())).into());
+                return Err(d
+                    .err(
+                        "scenario.gangway",
+                        format!("parameter file `{}` does not exist", path.display()),
+                    )
+                    .into());
             }
             ParamsSource::File(path)
         }
@@ -120,7 +134,14 @@ pub fn from_doc(d: &Doc) -> Result<Scenario, Error> {
     let mode = match d.str_opt("scenario.mode")?.as_deref() {
         None | Some("quayside") => Mode::Quayside,
         Some("offshore") => Mode::Offshore,
-        Some(other) => return Err(d.err("scenario.mode", format!("expected \"quayside\" or \"offshore\", got \"{other}\"")).into()),
+        Some(other) => {
+            return Err(d
+                .err(
+                    "scenario.mode",
+                    format!("expected \"quayside\" or \"offshore\", got \"{other}\""),
+                )
+                .into())
+        }
     };
     let duration = d.pos("scenario.duration", Dim::Time)?;
     let dt = d.num_or("simulation.step", Dim::Time, 1e-3)?;
@@ -143,27 +164,59 @@ pub fn from_doc(d: &Doc) -> Result<Scenario, Error> {
     for i in 0..d.len("motion.sine")? {
         let k = format!("motion.sine[{i}]");
         let dof_name = d.str(&format!("{k}.dof"))?;
-        let dof = DOFS.iter().position(|x| *x == dof_name).ok_or_else(|| d.err(&format!("{k}.dof"), format!("unknown degree of freedom `{dof_name}` (surge, sway, heave, roll, pitch, yaw)")))?;
+        let dof = DOFS.iter().position(|x| *x == dof_name).ok_or_else(|| {
+            d.err(
+                &format!("{k}.dof"),
+                format!(
+                    "unknown degree of freedom `{dof_name}` (surge, sway, heave, roll, pitch, yaw)"
+                ),
+            )
+        })?;
         let dim = if dof < 3 { Dim::Length } else { Dim::Angle };
-        sines.push(Sine { dof, amplitude: d.num(&format!("{k}.amplitude"), dim)?, period: d.pos(&format!("{k}.period"), Dim::Time)?, phase: d.num_or(&format!("{k}.phase"), Dim::Angle, 0.0)? });
+        sines.push(Sine {
+            dof,
+            amplitude: d.num(&format!("{k}.amplitude"), dim)?,
+            period: d.pos(&format!("{k}.period"), Dim::Time)?,
+            phase: d.num_or(&format!("{k}.phase"), Dim::Angle, 0.0)?,
+        });
     }
     let ramp = if d.has("motion.ramp") {
-        Some(TanhRamp { a: d.pos("motion.ramp.a", Dim::PerSecond)?, b: d.num_or("motion.ramp.b", Dim::Dimensionless, std::f64::consts::PI)?, t_max: d.num_or("motion.ramp.t_max", Dim::Time, duration)? })
+        Some(TanhRamp {
+            a: d.pos("motion.ramp.a", Dim::PerSecond)?,
+            b: d.num_or("motion.ramp.b", Dim::Dimensionless, std::f64::consts::PI)?,
+            t_max: d.num_or("motion.ramp.t_max", Dim::Time, duration)?,
+        })
     } else {
         None
     };
-    let excitation = if sines.is_empty() { Excitation::Still } else { Excitation::Sines { sines, ramp } };
+    let excitation = if sines.is_empty() {
+        Excitation::Still
+    } else {
+        Excitation::Sines { sines, ramp }
+    };
     let amc = d.bool_or("controller.amc", true)?;
-    let amc_on_time = if d.has("controller.amc_on_time") { Some(d.nonneg("controller.amc_on_time", Dim::Time)?) } else { None };
+    let amc_on_time = if d.has("controller.amc_on_time") {
+        Some(d.nonneg("controller.amc_on_time", Dim::Time)?)
+    } else {
+        None
+    };
     let mut overrides = Vec::new();
     for key in d.keys("controller") {
         if key == "amc" || key == "amc_on_time" {
             continue;
         }
         d.touch(&format!("controller.{key}"));
-        overrides.push((format!("controller.{key}"), d.find(&format!("controller.{key}")).cloned().expect("listed key")));
+        overrides.push((
+            format!("controller.{key}"),
+            d.find(&format!("controller.{key}"))
+                .cloned()
+                .expect("listed key"),
+        ));
     }
-    if let Some(Node { val: Val::Tab(t), .. }) = d.find("overrides") {
+    if let Some(Node {
+        val: Val::Tab(t), ..
+    }) = d.find("overrides")
+    {
         d.touch("overrides");
         for (k, v) in t {
             overrides.push((k.clone(), v.clone()));
@@ -174,23 +227,56 @@ pub fn from_doc(d: &Doc) -> Result<Scenario, Error> {
         parquet: match d.str_opt("output.format")?.as_deref() {
             None | Some("csv") => false,
             Some("parquet") => true,
-            Some(o) => return Err(d.err("output.format", format!("expected \"csv\" or \"parquet\", got \"{o}\"")).into()),
+            Some(o) => {
+                return Err(d
+                    .err(
+                        "output.format",
+                        format!("expected \"csv\" or \"parquet\", got \"{o}\""),
+                    )
+                    .into())
+            }
         },
         plots: d.bool_or("output.plots", true)?,
     };
     let gangway_mode = match d.str_opt("scenario.gangway_mode")?.as_deref() {
         None | Some("ptm") => 1,
         Some("chm") => 2,
-        Some(o) => return Err(d.err("scenario.gangway_mode", format!("expected \"ptm\" or \"chm\", got \"{o}\"")).into()),
+        Some(o) => {
+            return Err(d
+                .err(
+                    "scenario.gangway_mode",
+                    format!("expected \"ptm\" or \"chm\", got \"{o}\""),
+                )
+                .into())
+        }
     };
     d.check_unused()?;
-    Ok(Scenario { name, params, overrides, mode, duration, dt, settle_time, start, motion_point, excitation, amc, amc_on_time, gangway_mode, output, origin: d.file.clone() })
+    Ok(Scenario {
+        name,
+        params,
+        overrides,
+        mode,
+        duration,
+        dt,
+        settle_time,
+        start,
+        motion_point,
+        excitation,
+        amc,
+        amc_on_time,
+        gangway_mode,
+        output,
+        origin: d.file.clone(),
+    })
 }
 
 fn steps(what: &str, t: f64, dt: f64) -> Result<u32, Error> {
     let n = (t / dt).round();
     if n < 1.0 || ((n * dt) - t).abs() > 1e-9 * t.max(1.0) {
-        return Err(Error::Core(gw_core::Error::InvalidParameter { key: what.into(), reason: format!("{t} s is not an integer multiple of the simulation step {dt} s") }));
+        return Err(Error::Core(gw_core::Error::InvalidParameter {
+            key: what.into(),
+            reason: format!("{t} s is not an integer multiple of the simulation step {dt} s"),
+        }));
     }
     Ok(n as u32)
 }
@@ -209,19 +295,55 @@ pub fn compile(sc: &Scenario, gw: &Gangway) -> Result<Model, Error> {
             Element::Cylinder(c) => c,
             _ => unreachable!(),
         };
-        let edge = |k: EdgeKind| valve.edges.iter().find(|(kk, _)| *kk == k).map(|(_, e)| e.clone());
+        let edge = |k: EdgeKind| {
+            valve
+                .edges
+                .iter()
+                .find(|(kk, _)| *kk == k)
+                .map(|(_, e)| e.clone())
+        };
         let (pa, at) = match (edge(EdgeKind::PA), edge(EdgeKind::AT)) {
             (Some(a), Some(b)) => (a, b),
-            _ => return Err(Error::Core(gw_core::Error::InvalidParameter { key: "hydraulics.luffing.elements.luffing_valve".into(), reason: "the luffing valve needs the pa and at edges".into() })),
+            _ => {
+                return Err(Error::Core(gw_core::Error::InvalidParameter {
+                    key: "hydraulics.luffing.elements.luffing_valve".into(),
+                    reason: "the luffing valve needs the pa and at edges".into(),
+                }))
+            }
         };
         let law = &gw.luffing.law;
         let rho = gw.luffing.fluid.density;
         // data-sheet nominal flow back from the area (same density and drop as specified)
-        let dp_nom = gw.luffing.elements.iter().find_map(|e| if let Element::Compensator(c) = e { Some(c.p_set) } else { None }).unwrap_or(25e5);
+        let dp_nom = gw
+            .luffing
+            .elements
+            .iter()
+            .find_map(|e| {
+                if let Element::Compensator(c) = e {
+                    Some(c.p_set)
+                } else {
+                    None
+                }
+            })
+            .unwrap_or(25e5);
         let q_of = |a: f64| a * law.cd * (2.0 * dp_nom / rho).sqrt();
-        (ValveMap { extend: pa.characteristic.clone(), retract: at.characteristic.clone(), q_nom_extend: q_of(pa.area_max), q_nom_retract: q_of(at.area_max) }, cyl.area_a)
+        (
+            ValveMap {
+                extend: pa.characteristic.clone(),
+                retract: at.characteristic.clone(),
+                q_nom_extend: q_of(pa.area_max),
+                q_nom_retract: q_of(at.area_max),
+            },
+            cyl.area_a,
+        )
     };
-    let gains = |g: [f64; 3]| PidGains { kp: g[0], ki: g[1], kd: g[2], tf: c.tf, tf_in: c.tf_in };
+    let gains = |g: [f64; 3]| PidGains {
+        kp: g[0],
+        ki: g[1],
+        kd: g[2],
+        tf: c.tf,
+        tf_in: c.tf_in,
+    };
     let plc = PlcParams {
         scan_steps,
         latency_scans: c.latency_scans,
@@ -244,14 +366,26 @@ pub fn compile(sc: &Scenario, gw: &Gangway) -> Result<Model, Error> {
     };
     let model = Model {
         name: sc.name.clone(),
-        opt: Options { dt: sc.dt, log_every, duration: sc.duration, settle_time: sc.settle_time, newton: NewtonOptions { max_iter: 6, rtol: 1e-6 } },
+        opt: Options {
+            dt: sc.dt,
+            log_every,
+            duration: sc.duration,
+            settle_time: sc.settle_time,
+            newton: NewtonOptions {
+                max_iter: 6,
+                rtol: 1e-6,
+            },
+        },
         mode: sc.mode,
         gravity: gw.gravity,
         mech: gw.mech.clone(),
         active: [false, true, true],
         luffing: gw.luffing.clone(),
         roles: gw.roles.clone(),
-        tls_drive: TlsDrive { max_speed: gw.tls_max_speed, delay_steps: (gw.tls_delay / sc.dt).round() as usize },
+        tls_drive: TlsDrive {
+            max_speed: gw.tls_max_speed,
+            delay_steps: (gw.tls_delay / sc.dt).round() as usize,
+        },
         plc,
         excitation: sc.excitation.clone(),
         initial: sc.start.clone(),

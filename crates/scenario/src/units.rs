@@ -161,7 +161,11 @@ pub fn to_si(value: f64, unit: &str, dim: Dim) -> Result<f64, String> {
             return Ok(value * f + o);
         }
     }
-    Err(format!("unit `{unit}` is not a unit of {}; use one of: {}", dim.si(), accepted(dim).join(", ")))
+    Err(format!(
+        "unit `{unit}` is not a unit of {}; use one of: {}",
+        dim.si(),
+        accepted(dim).join(", ")
+    ))
 }
 
 /// Units accepted for a dimension.

@@ -186,7 +186,13 @@ pub struct PlcState {
 }
 
 /// Runs one PLC scan of period `dt_scan` [s]; returns the set points it computes.
-pub fn scan(p: &PlcParams, mech: &MechParams, inp: &PlcInputs, st: &mut PlcState, dt_scan: f64) -> SetPoints {
+pub fn scan(
+    p: &PlcParams,
+    mech: &MechParams,
+    inp: &PlcInputs,
+    st: &mut PlcState,
+    dt_scan: f64,
+) -> SetPoints {
     let r_c = Vector3::from(p.mru_point);
     let r_e = Vector3::from(p.equipment_point);
     let rz = rot_z(inp.slew);
@@ -198,7 +204,10 @@ pub fn scan(p: &PlcParams, mech: &MechParams, inp: &PlcInputs, st: &mut PlcState
         st.ref_point = Some([tip_g.x, tip_g.y, tip_g.z]);
     }
     let amc = p.amc_enabled && st.ref_point.is_some();
-    let eps = st.ref_point.map(|r| tip_g - Vector3::from(r)).unwrap_or_else(Vector3::zeros);
+    let eps = st
+        .ref_point
+        .map(|r| tip_g - Vector3::from(r))
+        .unwrap_or_else(Vector3::zeros);
     let r_gw = inp.mru.rotation() * rz * rot_y(-inp.luff);
     let e_w = r_gw.transpose() * eps;
     let v_w = r_gw.transpose() * v_ind;
@@ -224,7 +233,9 @@ pub fn scan(p: &PlcParams, mech: &MechParams, inp: &PlcInputs, st: &mut PlcState
     let mut out = SetPoints::default();
     if amc {
         // walkway z → luffing
-        let fb_z = p.luff.update(&mut st.pid[0], e_w.z, dt_scan, st.last_sat[0]);
+        let fb_z = p
+            .luff
+            .update(&mut st.pid[0], e_w.z, dt_scan, st.last_sat[0]);
         let to_flow = |vz: f64| p.cap_area * geo.arm * vz / len;
         let s_ff = p.luff_valve.setpoint(to_flow(-v_w.z));
         let s_tot = p.luff_valve.setpoint(to_flow(-v_w.z + fb_z));
@@ -238,13 +249,23 @@ pub fn scan(p: &PlcParams, mech: &MechParams, inp: &PlcInputs, st: &mut PlcState
         out.tls = log.ffwd.tls + log.fbck.tls;
         // walkway y → slewing
         if p.slew_active {
-            let fb_y = p.slew.update(&mut st.pid[2], e_w.y, dt_scan, st.last_sat[2]);
+            let fb_y = p
+                .slew
+                .update(&mut st.pid[2], e_w.y, dt_scan, st.last_sat[2]);
             log.ffwd.slew = -v_w.y / radius / p.slew_max_speed;
             log.fbck.slew = fb_y / radius / p.slew_max_speed;
             out.slew = log.ffwd.slew + log.fbck.slew;
         }
     }
-    let sat = |v: f64| if v > 1.0 { 1.0 } else if v < -1.0 { -1.0 } else { 0.0 };
+    let sat = |v: f64| {
+        if v > 1.0 {
+            1.0
+        } else if v < -1.0 {
+            -1.0
+        } else {
+            0.0
+        }
+    };
     st.last_sat = [sat(out.luff), sat(out.tls), sat(out.slew)];
     out.luff = limit(out.luff.clamp(-1.0, 1.0), inp.luff, p.luff_limits);
     out.tls = limit(out.tls.clamp(-1.0, 1.0), inp.tls, p.tls_limits);

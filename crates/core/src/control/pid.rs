@@ -42,7 +42,11 @@ impl PidGains {
     /// sign (−1, 0, +1) of the actuator saturation at the last scan, with the same sign
     /// convention as the output.
     pub fn update(&self, st: &mut PidState, e_raw: f64, dt: f64, saturated: f64) -> f64 {
-        st.filtered = if st.primed && self.tf_in > 0.0 { st.filtered + dt / (self.tf_in + dt) * (e_raw - st.filtered) } else { e_raw };
+        st.filtered = if st.primed && self.tf_in > 0.0 {
+            st.filtered + dt / (self.tf_in + dt) * (e_raw - st.filtered)
+        } else {
+            e_raw
+        };
         let e = st.filtered;
         if st.primed && self.kd != 0.0 {
             let raw = (e - st.prev) / dt;
@@ -65,14 +69,26 @@ mod tests {
 
     #[test]
     fn p_only_is_proportional() {
-        let g = PidGains { kp: 2.0, ki: 0.0, kd: 0.0, tf: 0.05, tf_in: 0.0 };
+        let g = PidGains {
+            kp: 2.0,
+            ki: 0.0,
+            kd: 0.0,
+            tf: 0.05,
+            tf_in: 0.0,
+        };
         let mut s = PidState::default();
         assert_eq!(g.update(&mut s, 0.1, 0.023, 0.0), -0.2);
     }
 
     #[test]
     fn integrator_holds_while_saturated() {
-        let g = PidGains { kp: 0.0, ki: 1.0, kd: 0.0, tf: 0.05, tf_in: 0.0 };
+        let g = PidGains {
+            kp: 0.0,
+            ki: 1.0,
+            kd: 0.0,
+            tf: 0.05,
+            tf_in: 0.0,
+        };
         let mut s = PidState::default();
         g.update(&mut s, 1.0, 0.1, 0.0);
         assert!((s.integral - 0.1).abs() < 1e-12);
@@ -87,7 +103,13 @@ mod tests {
     #[test]
     fn closes_loop_on_integrator_plant() {
         // plant: ė = v (tip error integrates the corrective velocity)
-        let g = PidGains { kp: 1.5, ki: 0.4, kd: 0.1, tf: 0.05, tf_in: 0.02 };
+        let g = PidGains {
+            kp: 1.5,
+            ki: 0.4,
+            kd: 0.1,
+            tf: 0.05,
+            tf_in: 0.02,
+        };
         let mut s = PidState::default();
         let mut e = 1.0;
         let dt = 0.023;

@@ -29,7 +29,8 @@ impl PressureValve {
     /// Open area [m²] for the pressure drop `dp = p_a − p_b` [Pa].
     #[inline]
     pub fn area(&self, dp: f64) -> f64 {
-        self.area_leak + (self.area_max - self.area_leak) * smoothstep((dp - self.p_set) / self.p_reg)
+        self.area_leak
+            + (self.area_max - self.area_leak) * smoothstep((dp - self.p_set) / self.p_reg)
     }
 }
 

@@ -34,7 +34,8 @@ impl Compensator {
     /// Open area [m²] for the control pressure difference `p_xy = p_X − p_Y` [Pa].
     #[inline]
     pub fn area(&self, p_xy: f64) -> f64 {
-        self.area_max - (self.area_max - self.area_leak) * smoothstep((p_xy - self.p_set) / self.p_reg)
+        self.area_max
+            - (self.area_max - self.area_leak) * smoothstep((p_xy - self.p_set) / self.p_reg)
     }
 }
 

@@ -242,14 +242,25 @@ impl Circuit {
     }
 
     #[inline]
-    fn restriction(&self, s: &mut HydScratch, a: usize, b: usize, area: f64, audit: bool) -> ElemFlow {
+    fn restriction(
+        &self,
+        s: &mut HydScratch,
+        a: usize,
+        b: usize,
+        area: f64,
+        audit: bool,
+    ) -> ElemFlow {
         let rho = 0.5 * (s.rho[a] + s.rho[b]);
         let dp = s.p[a] - s.p[b];
         let mdot = self.law.mass_flow(area, rho, self.fluid.viscosity, dp);
         s.mdot_net[a] -= mdot;
         s.mdot_net[b] += mdot;
         let up = if mdot >= 0.0 { a } else { b };
-        let mut f = ElemFlow { mdot, q: mdot / s.rho[up], ..Default::default() };
+        let mut f = ElemFlow {
+            mdot,
+            q: mdot / s.rho[up],
+            ..Default::default()
+        };
         if audit {
             f.loss = mdot * (self.fluid.enthalpy(s.p[a]) - self.fluid.enthalpy(s.p[b]));
         }
@@ -259,7 +270,14 @@ impl Circuit {
     /// Evaluates the circuit at state `x`: node pressures, flows, element state derivatives
     /// (written into `dx` at the circuit's state indices). With `audit`, also the exact loss and
     /// source powers per element.
-    pub fn eval(&self, x: &[f64], inp: &HydInputs, s: &mut HydScratch, dx: &mut [f64], audit: bool) {
+    pub fn eval(
+        &self,
+        x: &[f64],
+        inp: &HydInputs,
+        s: &mut HydScratch,
+        dx: &mut [f64],
+        audit: bool,
+    ) {
         for (i, n) in self.nodes.iter().enumerate() {
             let p = match (n.fixed_pressure, self.node_state[i]) {
                 (Some(p), _) => p,
@@ -278,7 +296,8 @@ impl Circuit {
         // chamber volumes first: they belong to the nodes
         for e in &self.elements {
             if let Element::Cylinder(c) = e {
-                let (v, dv) = c.chambers(inp.actuator_pos[c.actuator], inp.actuator_vel[c.actuator]);
+                let (v, dv) =
+                    c.chambers(inp.actuator_pos[c.actuator], inp.actuator_vel[c.actuator]);
                 s.vol[c.a] += v[0];
                 s.vol[c.b] += v[1];
                 s.dvol[c.a] += dv[0];
@@ -321,7 +340,11 @@ impl Circuit {
                     let mdot = s.rho[pu.suction] * q;
                     s.mdot_net[pu.suction] -= mdot;
                     s.mdot_net[pu.out] += mdot;
-                    let mut f = ElemFlow { mdot, q, ..Default::default() };
+                    let mut f = ElemFlow {
+                        mdot,
+                        q,
+                        ..Default::default()
+                    };
                     if audit {
                         f.source = mdot
                             * (self.fluid.enthalpy(p_out) - self.fluid.enthalpy(s.p[pu.suction]));
@@ -365,7 +388,8 @@ impl Circuit {
         for i in 0..self.nodes.len() {
             match self.node_state[i] {
                 Some(k) => {
-                    dx[k] = s.beta[i] / (s.rho[i] * s.vol[i]) * (s.mdot_net[i] - s.rho[i] * s.dvol[i]);
+                    dx[k] =
+                        s.beta[i] / (s.rho[i] * s.vol[i]) * (s.mdot_net[i] - s.rho[i] * s.dvol[i]);
                 }
                 None => s.tank_outflow -= s.mdot_net[i],
             }
@@ -373,13 +397,24 @@ impl Circuit {
     }
 
     #[inline]
-    fn restriction_laminar(&self, s: &mut HydScratch, a: usize, b: usize, g: f64, audit: bool) -> ElemFlow {
+    fn restriction_laminar(
+        &self,
+        s: &mut HydScratch,
+        a: usize,
+        b: usize,
+        g: f64,
+        audit: bool,
+    ) -> ElemFlow {
         let rho = 0.5 * (s.rho[a] + s.rho[b]);
         let mdot = rho * g * (s.p[a] - s.p[b]);
         s.mdot_net[a] -= mdot;
         s.mdot_net[b] += mdot;
         let up = if mdot >= 0.0 { a } else { b };
-        let mut f = ElemFlow { mdot, q: mdot / s.rho[up], ..Default::default() };
+        let mut f = ElemFlow {
+            mdot,
+            q: mdot / s.rho[up],
+            ..Default::default()
+        };
         if audit {
             f.loss = mdot * (self.fluid.enthalpy(s.p[a]) - self.fluid.enthalpy(s.p[b]));
         }

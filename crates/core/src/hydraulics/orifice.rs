@@ -75,7 +75,11 @@ mod tests {
     use super::*;
 
     fn law() -> OrificeLaw {
-        OrificeLaw { cd: 0.7, re_crit: 12.0, p_floor: 0.3e5 }
+        OrificeLaw {
+            cd: 0.7,
+            re_crit: 12.0,
+            p_floor: 0.3e5,
+        }
     }
 
     #[test]

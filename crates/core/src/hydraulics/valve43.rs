@@ -74,7 +74,11 @@ impl Valve43 {
     #[inline]
     pub fn edge_area(kind: EdgeKind, e: &Edge, x: f64) -> f64 {
         let s = kind.sign() * x;
-        let frac = if s > 0.0 { e.characteristic.eval(s.min(1.0)) } else { 0.0 };
+        let frac = if s > 0.0 {
+            e.characteristic.eval(s.min(1.0))
+        } else {
+            0.0
+        };
         e.area_leak + frac * (e.area_max - e.area_leak)
     }
 

@@ -59,8 +59,9 @@ pub fn rot(theta: f64, v: [f64; 2]) -> [f64; 2] {
 impl LuffGeometry {
     /// Distance hinge → bottom pin, H [m].
     pub fn h(&self) -> f64 {
-        ((self.bottom_pin[0] - self.hinge[0]).powi(2) + (self.bottom_pin[1] - self.hinge[1]).powi(2))
-            .sqrt()
+        ((self.bottom_pin[0] - self.hinge[0]).powi(2)
+            + (self.bottom_pin[1] - self.hinge[1]).powi(2))
+        .sqrt()
     }
 
     /// Distance hinge → rod pin, J [m].
@@ -90,13 +91,23 @@ impl LuffGeometry {
         let dd = d[0] * rd[0] + d[1] * rd[1];
         let arm = dd / k;
         // d²K/dθ² = (d'·d' + d·d'')/K − (d·d')²/K³
-        let arm_d = (rd[0] * rd[0] + rd[1] * rd[1] + d[0] * rdd[0] + d[1] * rdd[1]) / k - dd * dd / (k2 * k);
+        let arm_d = (rd[0] * rd[0] + rd[1] * rd[1] + d[0] * rdd[0] + d[1] * rdd[1]) / k
+            - dd * dd / (k2 * k);
         let phi = d[1].atan2(d[0]);
         let num = d[0] * rd[1] - d[1] * rd[0];
         let phi_d = num / k2;
         let num_d = d[0] * rdd[1] - d[1] * rdd[0];
         let phi_dd = (num_d * k2 - num * 2.0 * dd) / (k2 * k2);
-        LuffState { rod_pin: p, rod_pin_d: rd, k, arm, arm_d, phi, phi_d, phi_dd }
+        LuffState {
+            rod_pin: p,
+            rod_pin_d: rd,
+            k,
+            arm,
+            arm_d,
+            phi,
+            phi_d,
+            phi_dd,
+        }
     }
 
     /// Luffing angle θ [rad] at which the pin-to-pin length is `k` [m] (inverse cosine rule).
@@ -114,7 +125,11 @@ mod tests {
     /// Thesis App. E pins: hinge at (−dim_A, dim_C + dim_D), bottom pin dim_B ahead of and
     /// dim_C below the hinge, rod pin (dim_F, −dim_G) in boom coordinates.
     pub fn kenz() -> LuffGeometry {
-        LuffGeometry { hinge: [-0.58, 2.932], bottom_pin: [-0.58 + 1.5, 2.932 - 1.9], rod_pin: [5.895, -0.306] }
+        LuffGeometry {
+            hinge: [-0.58, 2.932],
+            bottom_pin: [-0.58 + 1.5, 2.932 - 1.9],
+            rod_pin: [5.895, -0.306],
+        }
     }
 
     #[test]

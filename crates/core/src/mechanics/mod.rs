@@ -174,7 +174,12 @@ pub struct BaseMotion {
 impl BaseMotion {
     /// A base at rest with gravity `g` [m/s²] downward.
     pub fn still(g: f64) -> Self {
-        Self { acc: Vector3::zeros(), omega: Vector3::zeros(), alpha: Vector3::zeros(), gravity: Vector3::new(0.0, 0.0, -g) }
+        Self {
+            acc: Vector3::zeros(),
+            omega: Vector3::zeros(),
+            alpha: Vector3::zeros(),
+            gravity: Vector3::new(0.0, 0.0, -g),
+        }
     }
 }
 
@@ -228,7 +233,11 @@ impl MechParams {
     /// Position in S [m] of a point with boom coordinates `b` at luffing angle θ.
     pub fn boom_point(&self, theta: f64, b: [f64; 3]) -> Vector3<f64> {
         let r = rot(theta, [b[0], b[2]]);
-        Vector3::new(self.geometry.hinge[0] + r[0], self.hinge_y + b[1], self.geometry.hinge[1] + r[1])
+        Vector3::new(
+            self.geometry.hinge[0] + r[0],
+            self.hinge_y + b[1],
+            self.geometry.hinge[1] + r[1],
+        )
     }
 
     /// Tip position in S [m] at luffing angle θ [rad] and stroke s [m].
@@ -246,19 +255,43 @@ impl MechParams {
         g.k - self.cyl_closed_length
     }
 
-    fn boom_body(&self, theta: f64, td: f64, sd: f64, b: [f64; 3], mass: f64, inertia: [f64; 3], on_tls: bool, s: f64) -> BodyKin {
+    fn boom_body(
+        &self,
+        theta: f64,
+        td: f64,
+        sd: f64,
+        b: [f64; 3],
+        mass: f64,
+        inertia: [f64; 3],
+        on_tls: bool,
+        s: f64,
+    ) -> BodyKin {
         let bb = if on_tls { [b[0] + s, b[1], b[2]] } else { b };
         let c = self.boom_point(theta, bb);
         let rel = c - self.hinge();
         let rel = Vector3::new(rel.x, 0.0, rel.z);
         let jt = perp(rel);
         let e = rot(theta, [1.0, 0.0]);
-        let js = if on_tls { Vector3::new(e[0], 0.0, e[1]) } else { Vector3::zeros() };
+        let js = if on_tls {
+            Vector3::new(e[0], 0.0, e[1])
+        } else {
+            Vector3::zeros()
+        };
         let mut conv = -rel * td * td;
         if on_tls {
             conv += perp(js) * (2.0 * td * sd);
         }
-        BodyKin { mass, inertia, c, jt, js, conv, phi: theta, phi_d: 1.0, phi_dd: 0.0 }
+        BodyKin {
+            mass,
+            inertia,
+            c,
+            jt,
+            js,
+            conv,
+            phi: theta,
+            phi_d: 1.0,
+            phi_dd: 0.0,
+        }
     }
 
     fn bodies(&self, theta: f64, s: f64, td: f64, sd: f64, out: &mut Vec<BodyKin>) {
@@ -275,10 +308,37 @@ impl MechParams {
             phi_d: 0.0,
             phi_dd: 0.0,
         });
-        out.push(self.boom_body(theta, td, sd, self.boom.cog, self.boom.mass, self.boom.inertia, false, s));
-        out.push(self.boom_body(theta, td, sd, self.telescope.cog, self.telescope.mass, self.telescope.inertia, true, s));
+        out.push(self.boom_body(
+            theta,
+            td,
+            sd,
+            self.boom.cog,
+            self.boom.mass,
+            self.boom.inertia,
+            false,
+            s,
+        ));
+        out.push(self.boom_body(
+            theta,
+            td,
+            sd,
+            self.telescope.cog,
+            self.telescope.mass,
+            self.telescope.inertia,
+            true,
+            s,
+        ));
         for pm in &self.payloads {
-            out.push(self.boom_body(theta, td, sd, pm.position, pm.mass, [0.0; 3], pm.carrier == Carrier::Telescope, s));
+            out.push(self.boom_body(
+                theta,
+                td,
+                sd,
+                pm.position,
+                pm.mass,
+                [0.0; 3],
+                pm.carrier == Carrier::Telescope,
+                s,
+            ));
         }
         let g = self.geometry.at(theta);
         let cy = &self.cylinders;
@@ -319,7 +379,15 @@ impl MechParams {
     /// Joint accelerations (ψ̈, θ̈, s̈) for joint positions `q` = (ψ, θ, s), rates `qd`, the base
     /// motion, generalized actuator forces `q_force` = (slew torque [N·m], luffing torque about
     /// the hinge [N·m], telescope force [N]); joints not `active` are held (zero acceleration).
-    pub fn accelerations(&self, q: [f64; 3], qd: [f64; 3], base: &BaseMotion, active: [bool; 3], q_force: [f64; 3], work: &mut MechWork) -> [f64; 3] {
+    pub fn accelerations(
+        &self,
+        q: [f64; 3],
+        qd: [f64; 3],
+        base: &BaseMotion,
+        active: [bool; 3],
+        q_force: [f64; 3],
+        work: &mut MechWork,
+    ) -> [f64; 3] {
         let (m, f) = self.mass_and_forces(q, qd, base, work);
         let mut mm = Matrix3::identity();
         let mut rhs = Vector3::zeros();
@@ -339,7 +407,13 @@ impl MechParams {
     }
 
     /// Generalized mass matrix M(q) and generalized inertial + gravity forces F(q, q̇, base).
-    pub fn mass_and_forces(&self, q: [f64; 3], qd: [f64; 3], base: &BaseMotion, work: &mut MechWork) -> (Matrix3<f64>, Vector3<f64>) {
+    pub fn mass_and_forces(
+        &self,
+        q: [f64; 3],
+        qd: [f64; 3],
+        base: &BaseMotion,
+        work: &mut MechWork,
+    ) -> (Matrix3<f64>, Vector3<f64>) {
         let [psi, theta, s] = q;
         let [psid, td, sd] = qd;
         self.bodies(theta, s, td, sd, &mut work.bodies);
@@ -359,8 +433,14 @@ impl MechParams {
             let v_rel = vp * psid + vt * td + vs * sd;
             let w_rel = zh * psid + wt * td;
             let jq = vt * td + vs * sd;
-            let a_rel0 = zh.cross(&zh.cross(&c)) * (psid * psid) + zh.cross(&jq) * (2.0 * psid) + rz * b.conv;
-            let a0 = base.acc + base.alpha.cross(&c) + base.omega.cross(&base.omega.cross(&c)) + base.omega.cross(&v_rel) * 2.0 + a_rel0;
+            let a_rel0 = zh.cross(&zh.cross(&c)) * (psid * psid)
+                + zh.cross(&jq) * (2.0 * psid)
+                + rz * b.conv;
+            let a0 = base.acc
+                + base.alpha.cross(&c)
+                + base.omega.cross(&base.omega.cross(&c))
+                + base.omega.cross(&v_rel) * 2.0
+                + a_rel0;
             let wb = base.omega + w_rel;
             let alpha_rel0 = zh.cross(&(wt * td)) * psid + ny * (b.phi_dd * td * td);
             let alpha0 = base.alpha + alpha_rel0 + base.omega.cross(&w_rel);

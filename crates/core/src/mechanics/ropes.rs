@@ -41,7 +41,8 @@ impl Ropes {
         } else {
             0.0
         };
-        let t = self.ea * pos + self.damping * rate * smoothstep((e + SLACK_BAND) / (2.0 * SLACK_BAND));
+        let t =
+            self.ea * pos + self.damping * rate * smoothstep((e + SLACK_BAND) / (2.0 * SLACK_BAND));
         t.max(0.0)
     }
 
@@ -56,7 +57,10 @@ impl Ropes {
 
     /// (front, rear) stiffness EA/l [N/m] at stroke `s`.
     pub fn stiffness(&self, s: f64) -> (f64, f64) {
-        (self.ea / (self.front_length0 + s), self.ea / (self.rear_length0 - s))
+        (
+            self.ea / (self.front_length0 + s),
+            self.ea / (self.rear_length0 - s),
+        )
     }
 }
 
@@ -65,7 +69,13 @@ mod tests {
     use super::*;
 
     fn kenz() -> Ropes {
-        Ropes { ea: 1.95533e7, front_length0: 2.5, rear_length0: 12.5, pretension: 40e3, damping: 0.0 }
+        Ropes {
+            ea: 1.95533e7,
+            front_length0: 2.5,
+            rear_length0: 12.5,
+            pretension: 40e3,
+            damping: 0.0,
+        }
     }
 
     #[test]

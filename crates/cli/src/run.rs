@@ -1,0 +1,372 @@
+//! Running a scenario: compile, step, record, summarise, plot — all outputs staged in a
+//! temporary directory and moved into place only when everything succeeded.
+
+use gw_core::signals::{self, SignalInfo};
+use gw_core::stats::RunStats;
+use gw_core::{Data, Model};
+use gw_record::{ChannelInfo, CsvSink, MemorySink, MultiSink, ParquetSink, Sink};
+use gw_scenario::Scenario;
+use serde_json::{json, Value};
+use std::fmt;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// Why a command failed.
+pub enum Failure {
+    /// Bad input file, key or test id.
+    Input(gw_scenario::Error),
+    /// Numerical trouble while stepping.
+    Simulation(gw_core::Error),
+    /// Could not write outputs.
+    Output(String),
+}
+
+impl fmt::Display for Failure {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Failure::Input(e) => write!(f, "{e}"),
+            Failure::Simulation(e) => write!(f, "{e}"),
+            Failure::Output(e) => write!(f, "{e}"),
+        }
+    }
+}
+
+/// Command-line options of a run.
+pub struct Options {
+    /// Override the scenario's log format (true = Parquet).
+    pub parquet: Option<bool>,
+    /// Render plots.
+    pub plots: bool,
+    /// Quiet terminal.
+    pub quiet: bool,
+}
+
+fn out_err(e: impl fmt::Display) -> Failure {
+    Failure::Output(e.to_string())
+}
+
+/// `gangway scenario check`.
+pub fn check(path: &Path) -> Result<(), Failure> {
+    let text = std::fs::read_to_string(path).map_err(|e| {
+        Failure::Input(
+            gw_scenario::FileError {
+                file: path.display().to_string(),
+                line: 0,
+                key: "(file)".into(),
+                message: format!("cannot read: {e}"),
+            }
+            .into(),
+        )
+    })?;
+    let is_params = text
+        .lines()
+        .any(|l| l.trim_start().starts_with("[gangway]"));
+    if is_params {
+        let d = gw_scenario::doc::Doc::read(path).map_err(|e| Failure::Input(e.into()))?;
+        let gw = gw_scenario::params::gangway(&d).map_err(|e| Failure::Input(e.into()))?;
+        d.check_unused().map_err(|e| Failure::Input(e.into()))?;
+        println!("{}: valid parameter file for {}", path.display(), gw.name);
+    } else {
+        let sc = gw_scenario::scenario::read(path).map_err(Failure::Input)?;
+        let m = sc.compile().map_err(Failure::Input)?;
+        println!(
+            "{}: valid scenario `{}`: {} s, step {} ms, {} states, mode {:?}",
+            path.display(),
+            sc.name,
+            sc.duration,
+            sc.dt * 1e3,
+            m.n_states,
+            m.mode
+        );
+    }
+    Ok(())
+}
+
+fn fnv1a(bytes: &[u8]) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for b in bytes {
+        h ^= *b as u64;
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    h
+}
+
+fn channels(table: &[SignalInfo]) -> Vec<ChannelInfo> {
+    table
+        .iter()
+        .map(|s| ChannelInfo::new(s.name.clone(), s.display_unit, s.description))
+        .collect()
+}
+
+/// Runs a scenario into `out`.
+pub fn execute(mut sc: Scenario, out: &Path, opt: &Options) -> Result<(), Failure> {
+    if let Some(p) = opt.parquet {
+        sc.output.parquet = p;
+    }
+    if !opt.plots {
+        sc.output.plots = false;
+    }
+    let model = sc.compile().map_err(Failure::Input)?;
+    let model_json = serde_json::to_string(&model).map_err(out_err)?;
+    let hash = format!("{:016x}", fnv1a(model_json.as_bytes()));
+    std::fs::create_dir_all(out).map_err(|e| {
+        out_err(format!(
+            "cannot create output directory {}: {e}",
+            out.display()
+        ))
+    })?;
+    let staging = out.join(format!(".staging-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&staging);
+    std::fs::create_dir_all(&staging)
+        .map_err(|e| out_err(format!("cannot create {}: {e}", staging.display())))?;
+    let result = simulate(&sc, &model, &hash, &staging, opt);
+    match result {
+        Ok((summary_text, files)) => {
+            for f in &files {
+                let dst = out.join(f);
+                if let Some(parent) = dst.parent() {
+                    std::fs::create_dir_all(parent).map_err(out_err)?;
+                }
+                std::fs::rename(staging.join(f), &dst).map_err(|e| {
+                    out_err(format!(
+                        "cannot move {} into {}: {e}",
+                        f.display(),
+                        out.display()
+                    ))
+                })?;
+            }
+            let _ = std::fs::remove_dir_all(&staging);
+            if !opt.quiet {
+                println!("{summary_text}");
+                println!("outputs in {}", out.display());
+            }
+            Ok(())
+        }
+        Err(e) => {
+            let _ = std::fs::remove_dir_all(&staging);
+            Err(e)
+        }
+    }
+}
+
+fn simulate(
+    sc: &Scenario,
+    m: &Model,
+    hash: &str,
+    dir: &Path,
+    opt: &Options,
+) -> Result<(String, Vec<PathBuf>), Failure> {
+    let wall = Instant::now();
+    let mut d = Data::new(m).map_err(Failure::Simulation)?;
+    let o = signals::outputs(m, &mut d);
+    let table = signals::table(m, &d, &o);
+    let chans = channels(&table);
+    let meta = json!({
+        "tool": "gangway",
+        "version": env!("CARGO_PKG_VERSION"),
+        "scenario": sc.name,
+        "origin": sc.origin,
+        "scenario_hash": hash,
+        "seed": Value::Null,
+        "mode": format!("{:?}", m.mode),
+        "dt_s": m.opt.dt,
+        "scan_time_s": m.scan_time(),
+        "log_interval_s": m.opt.dt * m.opt.log_every as f64,
+        "duration_s": m.opt.duration,
+        "states": m.n_states,
+        "channels": table.iter().map(|s| json!({"name": s.name, "key": s.key, "unit": s.display_unit, "si_unit": s.unit, "scale_from_si": s.scale, "description": s.description})).collect::<Vec<_>>(),
+    });
+    let log_name = if sc.output.parquet {
+        "log.parquet"
+    } else {
+        "log.csv"
+    };
+    let mut memory = MemorySink::with_max_rows(20_000);
+    let mut files: Vec<PathBuf> = vec![PathBuf::from(log_name)];
+    {
+        let file_sink: Box<dyn Sink> = if sc.output.parquet {
+            Box::new(
+                ParquetSink::create(dir.join(log_name))
+                    .map_err(out_err)?
+                    .with_run_metadata(meta.to_string()),
+            )
+        } else {
+            Box::new(CsvSink::create(dir.join(log_name)).map_err(out_err)?)
+        };
+        let mut sinks = MultiSink::new();
+        sinks.push(file_sink);
+        if sc.output.plots {
+            sinks.push(&mut memory);
+        }
+        sinks.begin(&chans).map_err(out_err)?;
+        let n = (m.opt.duration / m.opt.dt).round() as u64;
+        let mut stats = RunStats::new(m.opt.dt * m.opt.log_every as f64);
+        let mut vals = Vec::with_capacity(chans.len());
+        let mut record =
+            |d: &mut Data, stats: &mut RunStats, sinks: &mut MultiSink| -> Result<(), Failure> {
+                let o = signals::outputs(m, d);
+                signals::audit(d, &o);
+                stats.update(m, d, &o);
+                signals::values(m, d, &o, &mut vals);
+                if let Some((i, _)) = vals.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+                    return Err(Failure::Simulation(gw_core::Error::Diverged {
+                        time: d.time,
+                        signal: table[i].name.clone(),
+                        reason: "output is NaN or infinite".into(),
+                    }));
+                }
+                sinks.row(&vals).map_err(out_err)
+            };
+        gw_core::step_begin(m, &mut d);
+        record(&mut d, &mut stats, &mut sinks)?;
+        let mut bar: Option<indicatif::ProgressBar> = None;
+        for k in 0..n {
+            if k > 0 {
+                gw_core::step_begin(m, &mut d);
+            }
+            gw_core::step_end(m, &mut d).map_err(Failure::Simulation)?;
+            if (k + 1) % m.opt.log_every as u64 == 0 {
+                record(&mut d, &mut stats, &mut sinks)?;
+            }
+            if !opt.quiet && k % 2000 == 0 {
+                match &bar {
+                    Some(b) => b.set_position(k),
+                    None if wall.elapsed().as_secs_f64() > 1.0 => {
+                        let b = indicatif::ProgressBar::new(n);
+                        b.set_style(
+                            indicatif::ProgressStyle::with_template(
+                                "{spinner} simulating [{bar:40}] {percent:>3}% {msg} eta {eta}",
+                            )
+                            .expect("static template")
+                            .progress_chars("=> "),
+                        );
+                        b.set_position(k);
+                        bar = Some(b);
+                    }
+                    None => {}
+                }
+                if let Some(b) = &bar {
+                    b.set_message(format!("t = {:.1} s", d.time));
+                }
+            }
+        }
+        if let Some(b) = bar {
+            b.finish_and_clear();
+        }
+        sinks.finish().map_err(out_err)?;
+        drop(sinks);
+        let wall_s = wall.elapsed().as_secs_f64();
+        let summary = summary_json(m, &d, &stats, wall_s);
+        gw_record::write_json_atomic(dir.join("summary.json"), &summary).map_err(out_err)?;
+        gw_record::write_json_atomic(dir.join("meta.json"), &meta).map_err(out_err)?;
+        files.push("summary.json".into());
+        files.push("meta.json".into());
+        let text = summary_text(sc, m, &d, &stats, wall_s);
+        if sc.output.plots {
+            let plots = dir.join("plots");
+            std::fs::create_dir_all(&plots).map_err(out_err)?;
+            let written = gw_report::render(
+                memory.table(),
+                &gw_report::standard_views(),
+                &plots,
+                &[gw_report::Format::Png, gw_report::Format::Svg],
+            )
+            .map_err(out_err)?;
+            for p in written {
+                if let Ok(rel) = p.strip_prefix(dir) {
+                    files.push(rel.to_path_buf());
+                }
+            }
+        }
+        Ok((text, files))
+    }
+}
+
+fn r(v: f64, digits: i32) -> f64 {
+    let f = 10f64.powi(digits);
+    (v * f).round() / f
+}
+
+fn summary_json(m: &Model, d: &Data, s: &RunStats, wall: f64) -> Value {
+    let deg = 180.0 / std::f64::consts::PI;
+    let a = &d.audit;
+    let w = s.err_w_rms();
+    json!({
+        "duration_s": m.opt.duration,
+        "tip_error_rms_m": r(s.err_rms(), 6),
+        "tip_error_max_m": r(s.err_max, 6),
+        "tip_error_rms_walkway_z_m": r(w[0], 6),
+        "tip_error_rms_walkway_x_m": r(w[1], 6),
+        "luffing_angle_min_deg": r(s.luff[0] * deg, 4),
+        "luffing_angle_max_deg": r(s.luff[1] * deg, 4),
+        "telescoping_stroke_min_m": r(s.stroke[0], 5),
+        "telescoping_stroke_max_m": r(s.stroke[1], 5),
+        "power_peak_total_kw": r(s.p_peak[0] / 1e3, 3),
+        "power_peak_pump_kw": r(s.p_peak[1] / 1e3, 3),
+        "power_peak_accumulator_kw": r(s.p_peak[2] / 1e3, 3),
+        "power_peak_telescoping_kw": r(s.p_peak[3] / 1e3, 3),
+        "accumulator_volume_min_l": r(s.acc_min[0] * 1e3, 3),
+        "accumulator_pressure_min_bar": r(s.acc_min[1] / 1e5, 3),
+        "supply_pressure_min_bar": r(s.supply_min / 1e5, 3),
+        "luffing_setpoint_saturated_s": r(s.saturated[0], 3),
+        "telescoping_setpoint_saturated_s": r(s.saturated[1], 3),
+        "luffing_at_limit_s": r(s.at_limit[0], 3),
+        "telescoping_at_limit_s": r(s.at_limit[1], 3),
+        "energy_pump_kj": r(a.pump / 1e3, 3),
+        "energy_accumulator_kj": r(a.accumulator / 1e3, 3),
+        "energy_losses_kj": r(a.losses / 1e3, 3),
+        "energy_cylinder_work_kj": r(a.work / 1e3, 3),
+        "solver_steps": d.solver.stats.steps,
+        "solver_rhs_evaluations": d.solver.stats.rhs_evals,
+        "solver_jacobians": d.solver.stats.jacobians,
+        "solver_fallbacks": d.solver.stats.fallbacks,
+        "wall_time_s": r(wall, 4),
+        "realtime_factor": r(m.opt.duration / wall.max(1e-9), 2),
+    })
+}
+
+fn summary_text(sc: &Scenario, m: &Model, _d: &Data, s: &RunStats, wall: f64) -> String {
+    let deg = 180.0 / std::f64::consts::PI;
+    let w = s.err_w_rms();
+    let mut t = String::new();
+    t += &format!(
+        "{}  ({:?}, AMC {}, {} s simulated)\n",
+        sc.name,
+        m.mode,
+        if sc.amc { "on" } else { "off" },
+        m.opt.duration
+    );
+    t += &format!(
+        "  tip error        rms {:.4} m   max {:.4} m   (walkway z rms {:.4} m, x rms {:.4} m)\n",
+        s.err_rms(),
+        s.err_max,
+        w[0],
+        w[1]
+    );
+    t += &format!(
+        "  luffing angle    {:+.2} .. {:+.2} deg\n",
+        s.luff[0] * deg,
+        s.luff[1] * deg
+    );
+    t += &format!(
+        "  stroke           {:.3} .. {:.3} m\n",
+        s.stroke[0], s.stroke[1]
+    );
+    t += &format!("  peak power       total {:.1} kW = pump {:.1} kW + accumulators {:.1} kW (+ telescoping {:.1} kW)\n", s.p_peak[0] / 1e3, s.p_peak[1] / 1e3, s.p_peak[2] / 1e3, s.p_peak[3] / 1e3);
+    t += &format!(
+        "  accumulators     min fluid {:.1} l, min pressure {:.1} bar; supply min {:.1} bar\n",
+        s.acc_min[0] * 1e3,
+        s.acc_min[1] / 1e5,
+        s.supply_min / 1e5
+    );
+    t += &format!(
+        "  saturation       luffing {:.2} s, telescoping {:.2} s\n",
+        s.saturated[0], s.saturated[1]
+    );
+    t += &format!(
+        "  wall time        {:.2} s ({:.0}x real time)",
+        wall,
+        m.opt.duration / wall.max(1e-9)
+    );
+    t
+}
