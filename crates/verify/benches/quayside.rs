@@ -1,0 +1,52 @@
+//! Benchmarks: wall time of quayside test 13100 (41 s simulated, full model, one thread) and of
+//! one plant right-hand-side evaluation. The real-time factor is 41 s / the measured time.
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use gw_core::Data;
+
+fn bench(c: &mut Criterion) {
+    let m = gw_verify::quayside_model("13100", |sc| sc.output.plots = false);
+    let n = (m.opt.duration / m.opt.dt).round() as u64;
+    let mut g = c.benchmark_group("quayside_13100");
+    g.sample_size(10);
+    g.bench_function("simulate_41s_no_logging", |b| {
+        b.iter(|| {
+            let mut d = Data::new(&m).unwrap();
+            for _ in 0..n {
+                gw_core::step(&m, &mut d).unwrap();
+            }
+            d.x[0]
+        })
+    });
+    g.bench_function("simulate_41s_logging_50hz", |b| {
+        b.iter(|| {
+            gw_verify::run(&m, m.opt.log_every as u64, |_, o| {
+                std::hint::black_box(o.tip_error_norm());
+            })
+            .x[0]
+        })
+    });
+    g.finish();
+    let d = Data::new(&m).unwrap();
+    let mut hyd = m.luffing.scratch();
+    let mut mech = Default::default();
+    let mut dx = vec![0.0; m.n_states];
+    c.bench_function("plant_rhs", |b| {
+        b.iter(|| {
+            gw_core::sim::rhs(
+                &m,
+                &Default::default(),
+                0.0,
+                std::hint::black_box(&d.x),
+                &mut dx,
+                &mut hyd,
+                &mut mech,
+                false,
+            )
+            .cyl_force
+        })
+    });
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

@@ -1,0 +1,33 @@
+//! Helpers shared by the verification tests and benchmarks: building the built-in model for a
+//! quayside test with adjustments, and running it while sampling outputs.
+#![deny(missing_docs)]
+
+use gw_core::signals::{self, Outputs};
+use gw_core::{Data, Model};
+
+/// The compiled model of quayside test `id`, after `adjust` changed its scenario.
+pub fn quayside_model(id: &str, adjust: impl FnOnce(&mut gw_scenario::Scenario)) -> Model {
+    let mut sc = gw_scenario::quayside::scenario(id).expect("valid test id");
+    adjust(&mut sc);
+    sc.compile().expect("built-in model compiles")
+}
+
+/// Runs `m` to its duration, calling `each(data, outputs)` every `every` steps (and at t = 0).
+pub fn run(m: &Model, every: u64, mut each: impl FnMut(&mut Data, &Outputs)) -> Data {
+    let mut d = Data::new(m).expect("initial state");
+    let n = (m.opt.duration / m.opt.dt).round() as u64;
+    gw_core::step_begin(m, &mut d);
+    let o = signals::outputs(m, &mut d);
+    each(&mut d, &o);
+    for k in 0..n {
+        if k > 0 {
+            gw_core::step_begin(m, &mut d);
+        }
+        gw_core::step_end(m, &mut d).expect("step converges");
+        if (k + 1) % every == 0 {
+            let o = signals::outputs(m, &mut d);
+            each(&mut d, &o);
+        }
+    }
+    d
+}
