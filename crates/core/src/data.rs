@@ -53,6 +53,8 @@ pub struct Data {
     pub tls_delay_pos: usize,
     /// Drum payout speed now [m/s].
     pub drum_speed: f64,
+    /// Plant inputs of the last step (to detect jumps for the integrator).
+    pub last_inputs: crate::sim::PlantInputs,
     /// Drum encoder calibration: reading = payout + offset [m].
     pub tls_encoder_offset: f64,
     /// Whether AMC is suppressed (settling phase).

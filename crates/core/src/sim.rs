@@ -21,7 +21,7 @@ use crate::solver::{self, SolverState};
 use nalgebra::Vector3;
 
 /// Plant inputs held over a step.
-#[derive(Clone, Copy, Debug, Default)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct PlantInputs {
     /// Luffing valve command [-].
     pub luff_cmd: f64,
@@ -201,6 +201,7 @@ impl Data {
             tls_delay: vec![0.0; delay],
             tls_delay_pos: 0,
             drum_speed: 0.0,
+            last_inputs: PlantInputs::default(),
             tls_encoder_offset: s0 - x[sx::U],
             settling: true,
             audit: Audit::default(),
@@ -329,6 +330,10 @@ pub fn step_end(m: &Model, d: &mut Data) -> Result<()> {
         luff_cmd: d.applied.luff,
         drum_speed: d.drum_speed,
     };
+    if inp != d.last_inputs {
+        d.solver.inputs_changed = true;
+        d.last_inputs = inp;
+    }
     d.integrate(m, inp)
 }
 

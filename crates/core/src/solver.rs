@@ -58,6 +58,8 @@ pub struct SolverState {
     pub x_prev: Vec<f64>,
     /// Whether the BDF2 history is valid (else the next step is backward Euler).
     pub have_prev: bool,
+    /// The held inputs changed since the last step: rebuild the history before stepping.
+    pub inputs_changed: bool,
     jac: DMatrix<f64>,
     lu: Option<nalgebra::LU<f64, nalgebra::Dyn, nalgebra::Dyn>>,
     lu_gamma_h: f64,
@@ -76,6 +78,7 @@ impl SolverState {
         Self {
             x_prev: vec![0.0; n],
             have_prev: false,
+            inputs_changed: false,
             jac: DMatrix::zeros(n, n),
             lu: None,
             lu_gamma_h: 0.0,
@@ -285,6 +288,19 @@ pub fn step(
     let mut c = std::mem::take(&mut st.y);
     c.resize(n, 0.0);
     let mut y = x.to_vec();
+    if st.have_prev && st.inputs_changed {
+        // The right-hand side jumped at t (a new PLC output). The old history would make the
+        // step first-order accurate; replace x_{n−1} by the backward extrapolation with the new
+        // slope, x_{n−1} = x_n − h·f(t, x_n), which turns this one step into the θ-method with
+        // θ = 2/3 (second-order local error, same iteration matrix, A-stable): the global error
+        // stays second order (docs/integration.md).
+        f(t, x, &mut st.f0);
+        st.stats.rhs_evals += 1;
+        for i in 0..n {
+            st.x_prev[i] = x[i] - h * st.f0[i];
+        }
+    }
+    st.inputs_changed = false;
     let (gh, res) = if st.have_prev {
         for i in 0..n {
             c[i] = (4.0 * x[i] - st.x_prev[i]) / 3.0;

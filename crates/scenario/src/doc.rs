@@ -56,6 +56,9 @@ pub struct Doc {
     text: String,
     root: Node,
     used: RefCell<BTreeSet<String>>,
+    /// Values replaced by [`Doc::set_from`]: (key, file, line) of where the new value came
+    /// from, so errors in an overridden value name the overriding file and line.
+    origins: Vec<(String, String, usize)>,
 }
 
 fn convert(v: &toml::de::DeValue, span: Range<usize>) -> Result<Node, String> {
@@ -124,6 +127,7 @@ impl Doc {
             text: text.into(),
             root,
             used: RefCell::new(BTreeSet::new()),
+            origins: Vec::new(),
         })
     }
 
@@ -139,18 +143,53 @@ impl Doc {
         Doc::parse(&text, &path.display().to_string(), &dir)
     }
 
-    /// An error at `key` (line of the key if present).
+    /// An error at `key`: the line of the key if present, else of its nearest enclosing
+    /// table; when the value was replaced by an override, the file and line of the override.
     pub fn err(&self, key: &str, message: impl Into<String>) -> FileError {
-        let line = self
-            .find(key)
-            .map(|n| line_of(&self.text, n.span.start))
-            .unwrap_or(0);
+        let (file, line) = self.locate(key);
         FileError {
-            file: self.file.clone(),
+            file,
             line,
             key: key.into(),
             message: message.into(),
         }
+    }
+
+    /// 1-based line of `key` (or of its nearest enclosing table that exists; 1 for the root).
+    pub fn line(&self, key: &str) -> usize {
+        let mut k = key;
+        loop {
+            if let Some(n) = self.find(k) {
+                return line_of(&self.text, n.span.start);
+            }
+            match k.rfind(['.', '[']) {
+                Some(i) if i > 0 => k = &k[..i],
+                _ => return 1,
+            }
+        }
+    }
+
+    /// 1-based line of the start of `span` in this document.
+    pub fn line_of_span(&self, span: &Range<usize>) -> usize {
+        line_of(&self.text, span.start)
+    }
+
+    /// File and line where the value at `key` was written.
+    fn locate(&self, key: &str) -> (String, usize) {
+        match self.origin(key) {
+            Some((f, l)) => (f.to_string(), l),
+            None => (self.file.clone(), self.line(key)),
+        }
+    }
+
+    fn origin(&self, key: &str) -> Option<(&str, usize)> {
+        self.origins
+            .iter()
+            .filter(|(k, _, _)| {
+                key == k || key.starts_with(&format!("{k}.")) || key.starts_with(&format!("{k}["))
+            })
+            .max_by_key(|(k, _, _)| k.len())
+            .map(|(_, f, l)| (f.as_str(), *l))
     }
 
     /// The node at dotted `key` ("a.b.c"; array elements as "a.b[2]").
@@ -180,8 +219,8 @@ impl Doc {
         Some(cur)
     }
 
-    /// Replaces (or, inside an existing table, adds) the value at dotted `key`. Fails when
-    /// the key's parent does not exist.
+    /// Replaces the value at dotted `key`. Fails when the key does not exist (an override
+    /// must name a parameter of the file).
     pub fn set(&mut self, key: &str, value: Node) -> Result<(), String> {
         let (parent, last) = match key.rfind('.') {
             Some(i) => (&key[..i], &key[i + 1..]),
@@ -203,6 +242,72 @@ impl Doc {
             }
             _ => Err(format!("the parameter file has no `{parent}` table")),
         }
+    }
+
+    /// As [`Doc::set`], remembering that the new value was written in `file` at `line`: later
+    /// errors about `key` (or anything below it) name that file and line.
+    /// Array elements may be named by their `name` field instead of their index:
+    /// `hydraulics.luffing.elements[accumulator].precharge`.
+    pub fn set_from(
+        &mut self,
+        key: &str,
+        value: Node,
+        file: &str,
+        line: usize,
+    ) -> Result<(), String> {
+        let key = self.canonical(key)?;
+        self.set(&key, value)?;
+        self.origins.push((key, file.to_string(), line));
+        Ok(())
+    }
+
+    /// `key` with every `[name]` array index replaced by the index of the element whose
+    /// `name` is `name`.
+    pub fn canonical(&self, key: &str) -> Result<String, String> {
+        let mut out = String::new();
+        let mut rest = key;
+        while let Some(open) = rest.find('[') {
+            let close = rest[open..]
+                .find(']')
+                .map(|c| open + c)
+                .ok_or_else(|| format!("`{key}`: unclosed `[`"))?;
+            out.push_str(&rest[..open]);
+            let idx = &rest[open + 1..close];
+            if idx.parse::<usize>().is_ok() {
+                out.push_str(&rest[open..=close]);
+            } else {
+                let array = self
+                    .find(&out)
+                    .ok_or_else(|| format!("the parameter file has no `{out}`"))?;
+                let names: Vec<String> = match &array.val {
+                    Val::Arr(a) => a
+                        .iter()
+                        .map(|e| match &e.val {
+                            Val::Tab(t) => t
+                                .iter()
+                                .find(|(k, _)| k == "name")
+                                .and_then(|(_, v)| match &v.val {
+                                    Val::Str(s) => Some(s.clone()),
+                                    _ => None,
+                                })
+                                .unwrap_or_default(),
+                            _ => String::new(),
+                        })
+                        .collect(),
+                    _ => return Err(format!("`{out}` is not an array")),
+                };
+                let i = names.iter().position(|n| n == idx).ok_or_else(|| {
+                    format!(
+                        "`{out}` has no element named `{idx}` (names: {})",
+                        names.join(", ")
+                    )
+                })?;
+                out.push_str(&format!("[{i}]"));
+            }
+            rest = &rest[close + 1..];
+        }
+        out.push_str(rest);
+        Ok(out)
     }
 
     fn mark(&self, key: &str) {
@@ -228,7 +333,19 @@ impl Doc {
                 for (k, c) in t {
                     match (k.as_str(), &c.val) {
                         ("value", Val::Num(v)) => value = Some(*v),
+                        ("value", _) => {
+                            return Err(self.err(
+                                key,
+                                format!("`value` must be a number (in {} or the given unit)", dim.si()),
+                            ))
+                        }
                         ("unit", Val::Str(s)) => unit = Some(s.clone()),
+                        ("unit", _) => {
+                            return Err(self.err(
+                                key,
+                                format!("`unit` must be a string such as \"{}\"", dim.si()),
+                            ))
+                        }
                         ("source", Val::Str(_)) | ("note", Val::Str(_)) => {}
                         (other, _) => return Err(self.err(key, format!("unexpected field `{other}` (a parameter is a number or {{ value = <number>, unit = \"{}\", source = \"...\" }})", dim.si()))),
                     }
@@ -313,6 +430,11 @@ impl Doc {
                 for (k, c) in t {
                     match (k.as_str(), &c.val) {
                         ("value", Val::Arr(a)) => items = Some(a.clone()),
+                        ("value", _) => {
+                            return Err(
+                                self.err(key, format!("`value` must be an array of {n} numbers"))
+                            )
+                        }
                         ("unit", Val::Str(s)) => unit = s.clone(),
                         ("source", _) | ("note", _) => {}
                         (other, _) => {
@@ -417,9 +539,13 @@ impl Doc {
                     }
                 }
                 _ => {
+                    let (file, line) = match self.origin(&path) {
+                        Some((f, l)) => (f.to_string(), l),
+                        None => (self.file.clone(), line_of(&self.text, n.span.start)),
+                    };
                     return Err(FileError {
-                        file: self.file.clone(),
-                        line: line_of(&self.text, n.span.start),
+                        file,
+                        line,
                         key: path.clone(),
                         message: "unknown key (misspelt, or not used by this model)".into(),
                     });

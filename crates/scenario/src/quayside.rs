@@ -51,16 +51,25 @@ pub fn all_2d_ids() -> Vec<u32> {
     v
 }
 
+/// What a valid test id is, appended to every id error.
+pub const ID_HELP: &str = "a test id has 5 digits: mode (1 PTM, 2 CHM), actuator (1 telescoping, 2 slewing, 3 luffing), speed (025, 050, 075, 100), e.g. 13100 = luffing 100 % PTM; CHM exists only for telescoping; `gangway tests` lists them";
+
 /// Parses and looks up a test id.
 pub fn spec(id_text: &str) -> Result<TestSpec, Error> {
-    let bad = |m: String| Error::Test(m);
-    let id: u32 = id_text.trim().parse().map_err(|_| bad(format!("test id `{id_text}` is not a number; expected 5 digits such as 13100 (luffing 100 % PTM)")))?;
-    if !(10_000..=29_999).contains(&id) {
-        return Err(bad(format!("test id {id} must have 5 digits: mode (1 PTM, 2 CHM), actuator (1 telescoping, 2 slewing, 3 luffing), speed (025, 050, 075, 100)")));
+    let bad = |m: String| Error::Test(format!("{m}; {ID_HELP}"));
+    let t = id_text.trim();
+    if t.len() != 5 || !t.bytes().all(|b| b.is_ascii_digit()) {
+        return Err(bad(format!("test id `{id_text}` is not 5 digits")));
     }
+    let id: u32 = t.parse().expect("5 ascii digits");
     let mode = (id / 10_000) as u8;
     let actuator = ((id / 1000) % 10) as u8;
     let percent = id % 1000;
+    if !(1..=2).contains(&mode) {
+        return Err(bad(format!(
+            "test id {id}: mode digit {mode} must be 1 (PTM) or 2 (CHM)"
+        )));
+    }
     let k = SPEEDS.iter().position(|&s| s == percent).ok_or_else(|| {
         bad(format!(
             "test id {id}: speed {percent:03} is not one of 025, 050, 075, 100"
@@ -204,5 +213,6 @@ pub fn scenario(id_text: &str) -> Result<Scenario, Error> {
             plots: true,
         },
         origin: format!("quayside {}", t.id),
+        lines: Vec::new(),
     })
 }

@@ -38,6 +38,18 @@ pub struct OutputSpec {
     pub plots: bool,
 }
 
+/// A parameter override of a scenario: a dotted key of the parameter file and its new value.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Override {
+    /// Dotted key in the parameter file (`hydraulics.luffing.fluid`,
+    /// `hydraulics.luffing.elements[2].precharge`).
+    pub key: String,
+    /// The new value (a number, string, `{ value, unit }` table, ...).
+    pub value: Node,
+    /// Line of the override in the scenario file (0 when not from a file).
+    pub line: usize,
+}
+
 /// A validated scenario (SI).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Scenario {
@@ -45,8 +57,8 @@ pub struct Scenario {
     pub name: String,
     /// Gangway parameters.
     pub params: ParamsSource,
-    /// Parameter overrides (dotted key in the parameter file → value), applied before reading.
-    pub overrides: Vec<(String, Node)>,
+    /// Parameter overrides, applied to the parameter file before it is read.
+    pub overrides: Vec<Override>,
     /// Quayside or offshore.
     pub mode: Mode,
     /// Duration [s].
@@ -72,6 +84,8 @@ pub struct Scenario {
     pub output: OutputSpec,
     /// Source of the scenario (file name or `quayside <id>`), for messages and metadata.
     pub origin: String,
+    /// Lines of the scenario's own keys in its file (for errors found when compiling).
+    pub lines: Vec<(String, usize)>,
 }
 
 impl Scenario {
@@ -83,13 +97,14 @@ impl Scenario {
             }
             ParamsSource::File(p) => Doc::read(p)?,
         };
-        for (k, v) in &self.overrides {
-            d.set(k, v.clone()).map_err(|m| FileError {
-                file: self.origin.clone(),
-                line: 0,
-                key: format!("overrides.\"{k}\""),
-                message: m,
-            })?;
+        for o in &self.overrides {
+            d.set_from(&o.key, o.value.clone(), &self.origin, o.line)
+                .map_err(|m| FileError {
+                    file: self.origin.clone(),
+                    line: o.line,
+                    key: o.key.clone(),
+                    message: format!("{m} (an override must name an existing parameter)"),
+                })?;
         }
         Ok(d)
     }
@@ -99,7 +114,36 @@ impl Scenario {
         let d = self.params_doc()?;
         let gw = gangway(&d)?;
         d.check_unused()?;
-        compile(self, &gw)
+        // the PLC scan must be a whole number of steps (docs/conventions.md §Time)
+        let scan = gw.controller.scan_time;
+        let n = (scan / self.dt).round();
+        if n < 1.0 || (n * self.dt - scan).abs() > 1e-9 * scan.max(1.0) {
+            return Err(d
+                .err(
+                    "controller.scan_time",
+                    format!(
+                        "{scan} s is not an integer multiple of the simulation step {} s",
+                        self.dt
+                    ),
+                )
+                .into());
+        }
+        compile(self, &gw).map_err(|e| self.locate(e))
+    }
+
+    /// Names the scenario file and line in a core error about one of the scenario's own keys.
+    fn locate(&self, e: Error) -> Error {
+        if let Error::Core(gw_core::Error::InvalidParameter { key, reason }) = &e {
+            if let Some((_, line)) = self.lines.iter().find(|(k, _)| k == key) {
+                return Error::File(FileError {
+                    file: self.origin.clone(),
+                    line: *line,
+                    key: key.clone(),
+                    message: reason.clone(),
+                });
+            }
+        }
+        e
     }
 }
 
@@ -205,25 +249,41 @@ pub fn from_doc(d: &Doc) -> Result<Scenario, Error> {
         if key == "amc" || key == "amc_on_time" {
             continue;
         }
-        d.touch(&format!("controller.{key}"));
-        overrides.push((
-            format!("controller.{key}"),
-            d.find(&format!("controller.{key}"))
-                .cloned()
-                .expect("listed key"),
-        ));
+        let k = format!("controller.{key}");
+        d.touch(&k);
+        overrides.push(Override {
+            value: d.find(&k).cloned().expect("listed key"),
+            line: d.line(&k),
+            key: k,
+        });
     }
-    if let Some(Node {
-        val: Val::Tab(t), ..
-    }) = d.find("overrides")
-    {
+    if let Some(n) = d.find("overrides") {
         d.touch("overrides");
-        for (k, v) in t {
-            overrides.push((k.clone(), v.clone()));
+        match &n.val {
+            Val::Tab(t) => flatten_overrides(d, "", t, &mut overrides),
+            _ => {
+                return Err(d
+                    .err(
+                        "overrides",
+                        "expected a table of `\"dotted.key\" = value` lines",
+                    )
+                    .into())
+            }
         }
     }
+    let log_interval = d.num_or("output.log_interval", Dim::Time, 0.02)?;
+    if steps("output.log_interval", log_interval, dt).is_err() {
+        return Err(d
+            .err(
+                "output.log_interval",
+                format!(
+                    "{log_interval} s is not a positive integer multiple of the simulation step {dt} s"
+                ),
+            )
+            .into());
+    }
     let output = OutputSpec {
-        log_interval: d.num_or("output.log_interval", Dim::Time, 0.02)?,
+        log_interval,
         parquet: match d.str_opt("output.format")?.as_deref() {
             None | Some("csv") => false,
             Some("parquet") => true,
@@ -251,6 +311,20 @@ pub fn from_doc(d: &Doc) -> Result<Scenario, Error> {
         }
     };
     d.check_unused()?;
+    let lines = [
+        "scenario.duration",
+        "simulation.step",
+        "simulation.settle_time",
+        "start.slew_angle",
+        "start.luffing_angle",
+        "start.stroke",
+        "motion.reference_point",
+        "output.log_interval",
+    ]
+    .iter()
+    .filter(|k| d.has(k))
+    .map(|k| (k.to_string(), d.line(k)))
+    .collect();
     Ok(Scenario {
         name,
         params,
@@ -267,7 +341,31 @@ pub fn from_doc(d: &Doc) -> Result<Scenario, Error> {
         gangway_mode,
         output,
         origin: d.file.clone(),
+        lines,
     })
+}
+
+/// Collects the `[overrides]` table: `"a.b.c" = v` (one quoted key) and `a.b.c = v` (nested
+/// tables) both give the override `a.b.c`. A table is a value (not a level of nesting) when it
+/// is a `{ value, unit, ... }` parameter.
+fn flatten_overrides(d: &Doc, prefix: &str, t: &[(String, Node)], out: &mut Vec<Override>) {
+    for (k, v) in t {
+        let key = if prefix.is_empty() {
+            k.clone()
+        } else {
+            format!("{prefix}.{k}")
+        };
+        match &v.val {
+            Val::Tab(inner) if !inner.iter().any(|(n, _)| n == "value") => {
+                flatten_overrides(d, &key, inner, out)
+            }
+            _ => out.push(Override {
+                key,
+                value: v.clone(),
+                line: d.line_of_span(&v.span),
+            }),
+        }
+    }
 }
 
 fn steps(what: &str, t: f64, dt: f64) -> Result<u32, Error> {

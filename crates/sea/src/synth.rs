@@ -3,11 +3,17 @@
 //! Method (`docs/sea.md` §Synthesis):
 //!
 //! 1. Each partition's spectrum is cut to [ω_lo, ω_hi] (cumulative-energy fractions, or the
-//!    user's limits) and split into `n_frequencies` **equal-area bands**; bands wider than
-//!    `max_band_width` are split further (so narrow RAO peaks far from the spectral peak are
-//!    still sampled). Each spreading sector (heading) gets its own draw of one **random
-//!    frequency inside every band** and one random phase, both from `ChaCha8Rng` raw
-//!    `next_u64` values. The component amplitude is a = √(2·band area·sector weight).
+//!    user's limits) and split into `n_frequencies` **equal-area bands** (fewer if the record
+//!    is too short to resolve them: the narrowest band must span two FFT bins); bands wider
+//!    than `max_band_width` are split further (so narrow RAO peaks far from the spectral peak
+//!    are still sampled). Every component has **a random frequency inside its band** and a
+//!    random phase (both from `ChaCha8Rng` raw `next_u64` values). Directions: a band wide
+//!    enough for one FFT bin pair per spreading heading carries one component per heading
+//!    (each in its own sub-band, amplitude² = 2·area·w_j: exact directional weights); a
+//!    narrower band (near the spectral peak) carries one component whose heading comes from a
+//!    golden-ratio (Kronecker) sequence over the cumulative heading weights, amplitude² =
+//!    2·area ("one direction per frequency", so no two components share a frequency and the
+//!    amplitudes stay deterministic).
 //! 2. The frequencies are placed on the grid of an inverse real FFT whose period N·dt is the
 //!    record length rounded up to a fast FFT size, so the record **cannot repeat** within the
 //!    run; a component whose bin is taken moves to the nearest free bin (at most a few bins,
@@ -15,9 +21,11 @@
 //! 3. Complex amplitudes per bin are summed for the wave elevation and the 6 DOFs
 //!    (C = a·e^{iε}·H(ω, β)); velocities and accelerations are the **analytic** derivatives
 //!    (iω·C, −ω²·C) of the same sum, each evaluated with one inverse FFT (20 FFTs in all).
-//! 4. Self-checks: record variance of every DOF and of the elevation against the component sum
-//!    Σ a²|H|²/2 and against a fine quadrature of ∫|H|²·S·D dω dβ; Hm0 of the elevation record
-//!    against 4√m₀ of the sea state.
+//! 4. Self-checks: record variance of every DOF and of the elevation against the spectral
+//!    value of the discretised sea Σ a²|H|²/2 (they agree to ~10⁻⁴ for a full-length record:
+//!    distinct FFT bins are orthogonal over the period); Hm0 of the elevation record against
+//!    4√m₀ of the sea state; and, as a diagnostic of the discretisation, the spectral value
+//!    against a fine quadrature of ∫∫|H|²·S·D dω dβ.
 
 use std::f64::consts::PI;
 
@@ -34,6 +42,9 @@ use crate::spectrum::{simpson, SeaState, Spectrum};
 /// Largest number of output samples (2²³ ≈ 8.4 M, e.g. 3 h at 700 Hz).
 pub const MAX_SAMPLES: usize = 1 << 23;
 
+/// Fewest equal-area bands per partition, whatever the record length.
+pub const MIN_BANDS: usize = 16;
+
 /// Options of [`synthesize`].
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SynthesisOptions {
@@ -43,9 +54,11 @@ pub struct SynthesisOptions {
     pub dt: f64,
     /// Seed of the `ChaCha8Rng` random stream.
     pub seed: u64,
-    /// Equal-area bands per partition (before splitting wide bands) [-].
+    /// Equal-area bands per partition (before splitting wide bands; reduced automatically for
+    /// records too short to resolve them, see [`SynthesisReport::n_bands`]) [-].
     pub n_frequencies: usize,
-    /// Spreading sectors per spread partition (odd puts one on the mean heading) [-].
+    /// Discrete spreading headings per spread partition (equal sectors of the spreading
+    /// support; odd puts one on the mean heading) [-].
     pub n_headings: usize,
     /// Lower discretisation limit [rad/s]; `None` = where the cumulative energy reaches 10⁻⁵.
     pub omega_min: Option<f64>,
@@ -54,7 +67,8 @@ pub struct SynthesisOptions {
     pub omega_max: Option<f64>,
     /// Fraction of each partition's m₀ left out above the automatic ω_max [-].
     pub tail_fraction: f64,
-    /// Largest band width [rad/s]; wider equal-area bands are split.
+    /// Largest band width [rad/s]; wider equal-area bands are split (but never below two FFT
+    /// bins, 4π/(N·dt)), so narrow RAO peaks in the spectral tails are sampled densely.
     pub max_band_width: f64,
     /// Time of the first sample [s].
     pub t0: f64,
@@ -66,12 +80,12 @@ impl Default for SynthesisOptions {
             duration: 10_800.0,
             dt: 0.05,
             seed: 0,
-            n_frequencies: 200,
+            n_frequencies: 400,
             n_headings: 9,
             omega_min: None,
             omega_max: None,
             tail_fraction: 1e-3,
-            max_band_width: 0.02,
+            max_band_width: 0.0025,
             t0: 0.0,
         }
     }
@@ -158,11 +172,14 @@ pub struct WaveComponent {
 /// Record vs spectral variance of one signal.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct VarianceCheck {
-    /// Fine quadrature of ∫∫|H|²·S·D dω dβ over the discretised range and sectors
-    /// [m², rad²].
+    /// Spectral variance of the discretised sea: Σ over the components of a²·|H|²/2
+    /// (= Σ |H|²·S·Δω·w) [m², rad²]. The record must match it.
     pub spectral: f64,
-    /// Σ a²·|H|²/2 over the components actually used [m², rad²].
-    pub components: f64,
+    /// Continuous reference ∫∫|H|²·S·D dω dβ over the discretised range and spreading
+    /// headings (Simpson, 4000 intervals per partition and heading) [m², rad²]; the difference
+    /// to `spectral` is the discretisation (sampling) error of the random frequencies and
+    /// headings.
+    pub continuous: f64,
     /// Variance of the synthesised record [m², rad²].
     pub record: f64,
     /// Mean of the synthesised record [m, rad].
@@ -176,6 +193,16 @@ impl VarianceCheck {
             0.0
         } else {
             (self.record - self.spectral) / self.spectral
+        }
+    }
+
+    /// (spectral − continuous)/continuous: sampling error of the discretisation; 0 when the
+    /// continuous variance is negligible (< 10⁻¹⁶).
+    pub fn discretisation_error(&self) -> f64 {
+        if self.continuous < 1e-16 {
+            0.0
+        } else {
+            (self.spectral - self.continuous) / self.continuous
         }
     }
 }
@@ -199,6 +226,9 @@ pub struct SynthesisReport {
     pub omega_ranges: Vec<(f64, f64)>,
     /// Number of wave components.
     pub n_components: usize,
+    /// Equal-area bands used per partition (`n_frequencies`, or fewer where the record's
+    /// frequency resolution 2π/(N·dt) cannot separate more), before splitting wide bands.
+    pub n_bands: Vec<usize>,
     /// FFT length N; the signal period is N·dt.
     pub fft_len: usize,
     /// Period after which the synthesised signal would repeat, N·dt [s] (≥ the duration).
@@ -373,6 +403,7 @@ impl MotionSeries {
 struct Cumulative {
     w: Vec<f64>,
     f: Vec<f64>,
+    s: Vec<f64>,
 }
 
 impl Cumulative {
@@ -381,17 +412,25 @@ impl Cumulative {
         let n = 20_000;
         let h = (b - a) / n as f64;
         let w: Vec<f64> = (0..=n).map(|i| a + h * i as f64).collect();
+        let dens: Vec<f64> = w.iter().map(|&x| s.density(x)).collect();
         let mut f = Vec::with_capacity(n + 1);
         let mut acc = 0.0;
-        let mut prev = s.density(a);
         f.push(0.0);
-        for &x in &w[1..] {
-            let d = s.density(x);
-            acc += 0.5 * h * (prev + d);
-            prev = d;
+        for i in 1..=n {
+            acc += 0.5 * h * (dens[i - 1] + dens[i]);
             f.push(acc);
         }
-        Cumulative { w, f }
+        Cumulative { w, f, s: dens }
+    }
+
+    /// Largest tabulated density [m²·s/rad] in [lo, hi].
+    fn max_density(&self, lo: f64, hi: f64) -> f64 {
+        self.w
+            .iter()
+            .zip(&self.s)
+            .filter(|(w, _)| **w >= lo && **w <= hi)
+            .map(|(_, s)| *s)
+            .fold(0.0, f64::max)
     }
 
     fn total(&self) -> f64 {
@@ -480,6 +519,7 @@ pub fn synthesize(
     let mut outside = 0.0;
     let mut m0_total = 0.0;
     let mut sectors_all = Vec::new();
+    let mut n_used = Vec::new();
     for (ip, part) in sea.components.iter().enumerate() {
         let cum = Cumulative::new(&part.spectrum);
         let m0 = part.spectrum.moment(0);
@@ -502,18 +542,29 @@ pub fn synthesize(
         ranges.push((lo, hi));
         let (flo, fhi) = (cum.at(lo), cum.at(hi));
         outside += (m0 - (fhi - flo)).max(0.0);
-        let area = (fhi - flo) / opts.n_frequencies as f64;
+        // Frequency resolution of the record: the narrowest equal-area band (at the spectral
+        // peak, width ≈ area/S_max) must span at least two FFT bins, else components would
+        // share bins and lose their deterministic amplitudes.
+        let smax = cum.max_density(lo, hi);
+        let cap = ((fhi - flo) / (2.0 * dw * smax)).floor();
+        let nband = if cap.is_finite() {
+            (cap as usize).clamp(MIN_BANDS.min(opts.n_frequencies), opts.n_frequencies)
+        } else {
+            opts.n_frequencies
+        };
+        let area = (fhi - flo) / nband as f64;
+        let max_width = opts.max_band_width.max(2.0 * dw);
         let mut bands: Vec<(f64, f64, f64)> = Vec::new();
         let mut prev = lo;
-        for i in 1..=opts.n_frequencies {
-            let e = if i == opts.n_frequencies {
+        for i in 1..=nband {
+            let e = if i == nband {
                 hi
             } else {
                 cum.inverse(flo + area * i as f64)
             };
             let width = e - prev;
             if width > 0.0 {
-                let nsub = (width / opts.max_band_width).ceil().max(1.0) as usize;
+                let nsub = (width / max_width).ceil().max(1.0) as usize;
                 for j in 0..nsub {
                     let a = prev + width * j as f64 / nsub as f64;
                     let b = prev + width * (j + 1) as f64 / nsub as f64;
@@ -526,21 +577,60 @@ pub fn synthesize(
             prev = e;
         }
         let sectors = part.spreading.discretize(opts.n_headings);
-        for &(off, weight) in &sectors {
-            let heading = part.heading + off;
-            rao.heading_stencil(heading)?;
-            for &(a, b, ar) in &bands {
+        for &(off, _) in &sectors {
+            rao.heading_stencil(part.heading + off)?;
+        }
+        // One heading per band: sector j(i) from a Kronecker (golden-ratio) sequence with a
+        // random start over the cumulative sector weights, so every sector gets its share of
+        // the bands evenly along the frequency axis.
+        let mut cw = Vec::with_capacity(sectors.len());
+        let mut accw = 0.0;
+        for &(_, w) in &sectors {
+            accw += w;
+            cw.push(accw);
+        }
+        let golden = 0.5 * (5f64.sqrt() - 1.0);
+        let u0 = unit(&mut rng);
+        let nsec = sectors.len();
+        let mut kron = 0usize;
+        for &(a, b, ar) in &bands {
+            if nsec > 1 && b - a >= 2.0 * nsec as f64 * dw {
+                // Wide band (tails, split bands): one component per sector, each in its own
+                // sub-band (rotated by a random offset), amplitude² = 2·area·w_j, so the
+                // directional weights are exact here.
+                let rot = ((unit(&mut rng) * nsec as f64) as usize).min(nsec - 1);
+                let sub = (b - a) / nsec as f64;
+                for (j, &(off, wj)) in sectors.iter().enumerate() {
+                    let p = (j + rot) % nsec;
+                    let w = a + sub * (p as f64 + unit(&mut rng));
+                    let phase = 2.0 * PI * unit(&mut rng);
+                    comps.push(WaveComponent {
+                        omega: w,
+                        amplitude: (2.0 * ar * wj).sqrt(),
+                        phase,
+                        heading: part.heading + off,
+                        partition: ip,
+                    });
+                }
+            } else {
+                // Narrow band (near the spectral peak, where the record's frequency resolution
+                // allows one component): one sector from a golden-ratio (Kronecker) sequence
+                // over the cumulative sector weights.
+                let u = (u0 + golden * kron as f64).fract() * accw;
+                kron += 1;
+                let j = cw.partition_point(|&c| c <= u).min(nsec - 1);
                 let w = a + unit(&mut rng) * (b - a);
                 let phase = 2.0 * PI * unit(&mut rng);
                 comps.push(WaveComponent {
                     omega: w,
-                    amplitude: (2.0 * ar * weight).sqrt(),
+                    amplitude: (2.0 * ar).sqrt(),
                     phase,
-                    heading,
+                    heading: part.heading + sectors[j].0,
                     partition: ip,
                 });
             }
         }
+        n_used.push(nband);
         sectors_all.push(sectors);
     }
 
@@ -667,8 +757,8 @@ pub fn synthesize(
     let check = |i: usize, x: &[f64]| -> VarianceCheck {
         let (mean, var) = record(x);
         VarianceCheck {
-            spectral: spectral[i],
-            components: comp_var[i],
+            spectral: comp_var[i],
+            continuous: spectral[i],
             record: var,
             mean,
         }
@@ -695,6 +785,7 @@ pub fn synthesize(
         },
         omega_ranges: ranges,
         n_components: comps.len(),
+        n_bands: n_used,
         fft_len: nfft,
         repeat_period: nfft as f64 * dt,
         moved_components: moved,
