@@ -135,18 +135,18 @@ fn main() -> ExitCode {
             for id in gw_scenario::quayside::all_2d_ids() {
                 let sc = gw_scenario::quayside::scenario(&id.to_string())
                     .expect("catalogue ids are valid");
-                println!(
+                run::say(&format!(
                     "{:5}  {:32} {:6.0} s",
                     id,
                     sc.name.split_once(' ').map(|x| x.1).unwrap_or(""),
                     sc.duration
-                );
+                ));
             }
-            println!("12025 12050 12075 12100  slewing (needs the 3-D model, not in this version)");
+            run::say("12025 12050 12075 12100  slewing (needs the 3-D model, not in this version)");
             Ok(())
         }
         Cmd::Params => {
-            print!("{}", gw_scenario::BUILTIN_PARAMS);
+            run::say(gw_scenario::BUILTIN_PARAMS.trim_end_matches('\n'));
             Ok(())
         }
     };

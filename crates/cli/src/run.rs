@@ -41,6 +41,15 @@ pub struct Options {
     pub quiet: bool,
 }
 
+/// Writes `text` and a newline to stdout, ignoring a closed pipe (`gangway ... | head`).
+pub fn say(text: &str) {
+    use std::io::Write;
+    let mut o = std::io::stdout().lock();
+    let _ = o
+        .write_all(text.as_bytes())
+        .and_then(|()| o.write_all(b"\n"));
+}
+
 fn out_err(e: impl fmt::Display) -> Failure {
     Failure::Output(e.to_string())
 }
@@ -65,11 +74,15 @@ pub fn check(path: &Path) -> Result<(), Failure> {
         let d = gw_scenario::doc::Doc::read(path).map_err(|e| Failure::Input(e.into()))?;
         let gw = gw_scenario::params::gangway(&d).map_err(|e| Failure::Input(e.into()))?;
         d.check_unused().map_err(|e| Failure::Input(e.into()))?;
-        println!("{}: valid parameter file for {}", path.display(), gw.name);
+        say(&format!(
+            "{}: valid parameter file for {}",
+            path.display(),
+            gw.name
+        ));
     } else {
         let sc = gw_scenario::scenario::read(path).map_err(Failure::Input)?;
         let m = sc.compile().map_err(Failure::Input)?;
-        println!(
+        say(&format!(
             "{}: valid scenario `{}`: {} s, step {} ms, {} states, mode {:?}",
             path.display(),
             sc.name,
@@ -77,7 +90,7 @@ pub fn check(path: &Path) -> Result<(), Failure> {
             sc.dt * 1e3,
             m.n_states,
             m.mode
-        );
+        ));
     }
     Ok(())
 }
@@ -137,8 +150,8 @@ pub fn execute(mut sc: Scenario, out: &Path, opt: &Options) -> Result<(), Failur
             }
             let _ = std::fs::remove_dir_all(&staging);
             if !opt.quiet {
-                println!("{summary_text}");
-                println!("outputs in {}", out.display());
+                say(&summary_text);
+                say(&format!("outputs in {}", out.display()));
             }
             Ok(())
         }
