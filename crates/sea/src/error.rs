@@ -2,6 +2,8 @@
 
 use thiserror::Error;
 
+use crate::rao::Dof;
+
 /// Everything that can go wrong in `gw-sea`.
 ///
 /// Every variant names the file (or `<memory>` for tables built in code), the place in it (line,
@@ -77,7 +79,7 @@ pub enum SeaError {
         /// File name.
         file: String,
         /// Degree of freedom.
-        dof: String,
+        dof: Dof,
         /// Wave frequency [rad/s] (internal).
         omega: f64,
         /// Wave heading [deg] (internal convention, propagation direction).
@@ -103,7 +105,7 @@ pub enum SeaError {
         /// File name.
         file: String,
         /// Degree of freedom.
-        dof: String,
+        dof: Dof,
         /// Frequency checked [rad/s].
         omega: f64,
         /// Heading checked [deg] (internal convention).
@@ -113,7 +115,7 @@ pub enum SeaError {
         /// Amplitude expected (internal units).
         expected: f64,
         /// Unit of the two amplitudes.
-        unit: String,
+        unit: &'static str,
         /// A hint on the likely cause.
         hint: String,
     },
@@ -126,7 +128,7 @@ pub enum SeaError {
         /// File name.
         file: String,
         /// Degree of freedom.
-        dof: String,
+        dof: Dof,
         /// Frequency checked [rad/s].
         omega: f64,
         /// Heading checked [deg] (internal convention).
@@ -149,7 +151,7 @@ pub enum SeaError {
         /// File name.
         file: String,
         /// Degree of freedom.
-        dof: String,
+        dof: Dof,
         /// Frequency [rad/s].
         omega: f64,
         /// Heading [deg].

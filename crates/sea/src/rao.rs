@@ -439,7 +439,7 @@ impl Rao {
             ));
         }
         if let Some(h) = table.water_depth {
-            if !(h > 0.0) {
+            if h.is_nan() || h <= 0.0 {
                 return Err(SeaError::param(
                     "water_depth",
                     h,
@@ -456,7 +456,7 @@ impl Rao {
                     if !(z.re.is_finite() && z.im.is_finite()) {
                         return Err(SeaError::NonFinite {
                             file,
-                            dof: d.name().into(),
+                            dof: d,
                             omega: table.omega[iw],
                             heading_deg: wrap_2pi(table.headings[ib]).to_degrees(),
                             detail: format!("value {z}"),
@@ -745,7 +745,7 @@ impl Rao {
                     if diff > tol {
                         return Err(SeaError::Symmetry {
                             file: self.source.file.clone(),
-                            dof: d.name().into(),
+                            dof: d,
                             omega: w,
                             heading_deg: b.to_degrees(),
                             mirror_deg: m.to_degrees(),
@@ -890,12 +890,12 @@ impl Rao {
                 if !mag_ok {
                     return Err(SeaError::LongWaveLimit {
                         file: file.clone(),
-                        dof: d.name().into(),
+                        dof: d,
                         omega: w0,
                         heading_deg: bdeg,
                         found: fmag,
                         expected: emag,
-                        unit: d.unit().into(),
+                        unit: d.unit(),
                         hint: magnitude_hint(d, ratio, k),
                     });
                 }
@@ -908,7 +908,7 @@ impl Rao {
                     };
                     return Err(SeaError::Convention {
                         file: file.clone(),
-                        dof: d.name().into(),
+                        dof: d,
                         omega: w0,
                         heading_deg: bdeg,
                         found_deg: f.arg().to_degrees(),
@@ -923,12 +923,12 @@ impl Rao {
             if yaw > opts.rotation_factor * k {
                 return Err(SeaError::LongWaveLimit {
                     file: file.clone(),
-                    dof: "yaw".into(),
+                    dof: Dof::Yaw,
                     omega: w0,
                     heading_deg: bdeg,
                     found: yaw,
                     expected: 0.0,
-                    unit: "rad/m".into(),
+                    unit: "rad/m",
                     hint: format!(
                         "yaw must vanish in long waves (at most {:.1}·k = {:.5} rad/m here)",
                         opts.rotation_factor,

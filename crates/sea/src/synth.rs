@@ -478,7 +478,7 @@ fn fast_len(n: usize) -> usize {
     loop {
         let mut r = m;
         for p in [2usize, 3, 5, 7, 11, 13] {
-            while r % p == 0 {
+            while r.is_multiple_of(p) {
                 r /= p;
             }
         }
@@ -814,6 +814,9 @@ mod tests {
         assert_eq!(fast_len(1), 2);
         assert_eq!(fast_len(17), 18);
         let n = fast_len(216_001);
-        assert!(n >= 216_001 && n < 216_001 + 200 && n % 2 == 0, "{n}");
+        assert!(
+            (216_001..216_201).contains(&n) && n.is_multiple_of(2),
+            "{n}"
+        );
     }
 }

@@ -228,8 +228,8 @@ fn series_equals_component_sum_and_hermite_sampling() {
             let h = rao.response(c.omega, c.heading).unwrap();
             let z = gw_sea::Complex64::from_polar(c.amplitude, c.omega * t + c.phase);
             out.3 += z.re;
-            for d in 0..6 {
-                let x = z * h[d];
+            for (d, hd) in h.iter().enumerate() {
+                let x = z * hd;
                 out.0[d] += x.re;
                 out.1[d] += (x * gw_sea::Complex64::new(0.0, c.omega)).re;
                 out.2[d] += -c.omega * c.omega * x.re;

@@ -171,10 +171,10 @@ fn solve6(mut a: [[Complex64; 6]; 6], mut b: [Complex64; 6]) -> Option<[Complex6
         }
         a.swap(col, p);
         b.swap(col, p);
+        let pivot = a[col];
         for r in col + 1..6 {
-            let f = a[r][col] / a[col][col];
-            for c in col..6 {
-                let v = a[col][c];
+            let f = a[r][col] / pivot[col];
+            for (c, v) in pivot.iter().enumerate().skip(col) {
                 a[r][c] -= f * v;
             }
             let v = b[col];

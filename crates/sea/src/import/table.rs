@@ -454,7 +454,7 @@ pub fn parse_rao_csv(text: &str, file: &str, opts: &CsvOptions) -> Result<Rao> {
                 if !v.is_finite() {
                     return Err(SeaError::NonFinite {
                         file: file.into(),
-                        dof: d.name().into(),
+                        dof: d,
                         omega,
                         heading_deg: beta.to_degrees(),
                         detail: format!(

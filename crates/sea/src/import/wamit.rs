@@ -149,7 +149,7 @@ pub fn read_wamit_4_with(path: impl AsRef<Path>, opts: &WamitOptions) -> Result<
         if !(z.re.is_finite() && z.im.is_finite() && v[3].is_finite()) {
             return Err(SeaError::NonFinite {
                 file: f.into(),
-                dof: d.name().into(),
+                dof: d,
                 omega,
                 heading_deg: crate::wave::wrap_2pi(beta.to_radians()).to_degrees(),
                 detail: format!("line {line} (period {per} s)"),
