@@ -218,25 +218,26 @@ impl Model {
         let n = self.luffing.layout(crate::model::sx::N);
         self.n_states = n;
         let mut atol = vec![0.0; n];
-        atol[sx::THETA] = 1e-9;
-        atol[sx::THETA_D] = 1e-8;
-        atol[sx::S] = 1e-9;
-        atol[sx::S_D] = 1e-8;
-        atol[sx::U] = 1e-9;
-        atol[sx::PSI] = 1e-9;
-        atol[sx::PSI_D] = 1e-8;
+        // Newton tolerances: ~1e-8 rad (0.2 µm at the tip), 100 Pa; see docs/integration.md
+        atol[sx::THETA] = 1e-8;
+        atol[sx::THETA_D] = 1e-7;
+        atol[sx::S] = 1e-8;
+        atol[sx::S_D] = 1e-7;
+        atol[sx::U] = 1e-8;
+        atol[sx::PSI] = 1e-8;
+        atol[sx::PSI_D] = 1e-7;
         for k in self.luffing.node_state.iter().flatten() {
-            atol[*k] = 10.0;
+            atol[*k] = 100.0;
         }
         for (ei, e) in self.luffing.elements.iter().enumerate() {
             let k = self.luffing.elem_state[ei];
             match e {
                 Element::Valve(_) => {
-                    atol[k] = 1e-7;
-                    atol[k + 1] = 1e-5;
+                    atol[k] = 1e-6;
+                    atol[k + 1] = 1e-4;
                 }
-                Element::Pump(_) => atol[k] = 1e-7,
-                Element::Accumulator(a) => atol[k] = 1e-9 * a.volume.max(1e-3),
+                Element::Pump(_) => atol[k] = 1e-6,
+                Element::Accumulator(a) => atol[k] = 1e-8 * a.volume.max(1e-3),
                 _ => {}
             }
         }

@@ -56,6 +56,7 @@ pub struct SolverStats {
 pub struct SolverState {
     /// x_{n−1}, valid when `have_prev`.
     pub x_prev: Vec<f64>,
+
     /// Whether the BDF2 history is valid (else the next step is backward Euler).
     pub have_prev: bool,
     /// The held inputs changed since the last step: rebuild the history before stepping.
@@ -69,6 +70,8 @@ pub struct SolverState {
     f0: Vec<f64>,
     f1: Vec<f64>,
     y: Vec<f64>,
+    ynew: Vec<f64>,
+    y0: Vec<f64>,
     rhs: DVector<f64>,
 }
 
@@ -87,6 +90,8 @@ impl SolverState {
             f0: vec![0.0; n],
             f1: vec![0.0; n],
             y: vec![0.0; n],
+            ynew: vec![0.0; n],
+            y0: vec![0.0; n],
             rhs: DVector::zeros(n),
         }
     }
@@ -128,8 +133,27 @@ fn newton(
     atol: &[f64],
     opt: &NewtonOptions,
 ) -> Result<(), SolveFailure> {
+    let mut y0 = std::mem::take(&mut st.y0);
+    y0.clear();
+    y0.extend_from_slice(y);
+    let r = newton_from(f, t1, gh, c, st, y, &y0, atol, opt);
+    st.y0 = y0;
+    r
+}
+
+#[allow(clippy::too_many_arguments)]
+fn newton_from(
+    f: &mut dyn FnMut(f64, &[f64], &mut [f64]),
+    t1: f64,
+    gh: f64,
+    c: &[f64],
+    st: &mut SolverState,
+    y: &mut [f64],
+    y0: &[f64],
+    atol: &[f64],
+    opt: &NewtonOptions,
+) -> Result<(), SolveFailure> {
     let n = y.len();
-    let y0: Vec<f64> = y.to_vec();
     // 1: modified Newton with the stored iteration matrix
     if st.lu.is_none() || st.lu_gamma_h != gh {
         if !st.jac_fresh || st.lu.is_none() {
@@ -173,7 +197,7 @@ fn newton(
         prev = norm;
     }
     // 2: full Newton with line search from the predictor
-    y.copy_from_slice(&y0);
+    y.copy_from_slice(y0);
     for _ in 0..3 * opt.max_iter {
         jacobian(f, t1, y, st, atol);
         factor(st, gh);
@@ -287,7 +311,9 @@ pub fn step(
     let t1 = t + h;
     let mut c = std::mem::take(&mut st.y);
     c.resize(n, 0.0);
-    let mut y = x.to_vec();
+    let mut y = std::mem::take(&mut st.ynew);
+    y.clear();
+    y.extend_from_slice(x);
     if st.have_prev && st.inputs_changed {
         // The right-hand side jumped at t (a new PLC output). The old history would make the
         // step first-order accurate; replace x_{n−1} by the backward extrapolation with the new
@@ -304,6 +330,7 @@ pub fn step(
     let (gh, res) = if st.have_prev {
         for i in 0..n {
             c[i] = (4.0 * x[i] - st.x_prev[i]) / 3.0;
+            // predictor: linear extrapolation (a quadratic one overshoots at valve openings)
             y[i] = 2.0 * x[i] - st.x_prev[i];
         }
         let gh = 2.0 / 3.0 * h;
@@ -345,6 +372,7 @@ pub fn step(
         }
     };
     st.y = c;
+    st.ynew = y;
     st.stats.steps += 1;
     result
 }

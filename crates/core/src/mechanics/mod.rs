@@ -407,6 +407,11 @@ impl MechParams {
     }
 
     /// Generalized mass matrix M(q) and generalized inertial + gravity forces F(q, q̇, base).
+    ///
+    /// Computed in the slew frame S (the base quantities are rotated into S once), where every
+    /// body rotates in the x–z plane only, so its inertia tensor in S has the closed form
+    /// `I_xx = c²I₁ + s²I₃, I_zz = s²I₁ + c²I₃, I_xz = cs(I₁ − I₃), I_yy = I₂` (c, s of its
+    /// in-plane angle).
     pub fn mass_and_forces(
         &self,
         q: [f64; 3],
@@ -417,42 +422,49 @@ impl MechParams {
         let [psi, theta, s] = q;
         let [psid, td, sd] = qd;
         self.bodies(theta, s, td, sd, &mut work.bodies);
-        let rz = rot_z(psi);
+        // base motion in S
+        let rzt = rot_z(psi).transpose();
+        let acc = rzt * base.acc;
+        let om = rzt * base.omega;
+        let al = rzt * base.alpha;
+        let gr = rzt * base.gravity;
         let zh = Vector3::z();
-        let ny = rz * (-Vector3::y());
+        let ny = -Vector3::y();
         let mut mm = Matrix3::zeros();
         let mut ff = Vector3::zeros();
         for b in work.bodies.iter() {
-            let c = rz * b.c;
-            let vt = rz * b.jt;
-            let vs = rz * b.js;
+            let c = b.c;
             let vp = zh.cross(&c);
-            let pv = [vp, vt, vs];
+            let pv = [vp, b.jt, b.js];
             let wt = ny * b.phi_d;
             let pw = [zh, wt, Vector3::zeros()];
-            let v_rel = vp * psid + vt * td + vs * sd;
+            let jq = b.jt * td + b.js * sd;
+            let v_rel = vp * psid + jq;
             let w_rel = zh * psid + wt * td;
-            let jq = vt * td + vs * sd;
-            let a_rel0 = zh.cross(&zh.cross(&c)) * (psid * psid)
-                + zh.cross(&jq) * (2.0 * psid)
-                + rz * b.conv;
-            let a0 = base.acc
-                + base.alpha.cross(&c)
-                + base.omega.cross(&base.omega.cross(&c))
-                + base.omega.cross(&v_rel) * 2.0
-                + a_rel0;
-            let wb = base.omega + w_rel;
-            let alpha_rel0 = zh.cross(&(wt * td)) * psid + ny * (b.phi_dd * td * td);
-            let alpha0 = base.alpha + alpha_rel0 + base.omega.cross(&w_rel);
-            let rb = rz * rot_y(-b.phi);
-            let ib = rb * Matrix3::from_diagonal(&Vector3::from(b.inertia)) * rb.transpose();
-            let gyro = ib * alpha0 + wb.cross(&(ib * wb));
-            let lin = (base.gravity - a0) * b.mass;
+            let a_rel0 = zh.cross(&vp) * (psid * psid) + zh.cross(&jq) * (2.0 * psid) + b.conv;
+            let a0 = acc + al.cross(&c) + om.cross(&om.cross(&c)) + om.cross(&v_rel) * 2.0 + a_rel0;
+            let wb = om + w_rel;
+            let alpha0 =
+                al + zh.cross(&(wt * td)) * psid + ny * (b.phi_dd * td * td) + om.cross(&w_rel);
+            let (sn, cs) = b.phi.sin_cos();
+            let [i1, i2, i3] = b.inertia;
+            let ixx = cs * cs * i1 + sn * sn * i3;
+            let izz = sn * sn * i1 + cs * cs * i3;
+            let ixz = cs * sn * (i1 - i3);
+            let imul = |w: &Vector3<f64>| {
+                Vector3::new(ixx * w.x + ixz * w.z, i2 * w.y, ixz * w.x + izz * w.z)
+            };
+            let gyro = imul(&alpha0) + wb.cross(&imul(&wb));
+            let lin = (gr - a0) * b.mass;
+            let iw = [imul(&pw[0]), imul(&pw[1]), Vector3::zeros()];
             for k in 0..3 {
                 ff[k] += pv[k].dot(&lin) - pw[k].dot(&gyro);
-                let iwk = ib * pw[k];
-                for j in 0..3 {
-                    mm[(k, j)] += b.mass * pv[k].dot(&pv[j]) + pw[j].dot(&iwk);
+                for j in k..3 {
+                    let v = b.mass * pv[k].dot(&pv[j]) + pw[k].dot(&iw[j]);
+                    mm[(k, j)] += v;
+                    if j != k {
+                        mm[(j, k)] += v;
+                    }
                 }
             }
         }
