@@ -325,3 +325,30 @@ fn bad_options_and_uncovered_headings_refused() {
     let e = synthesize(&half, &sea, &SynthesisOptions::default()).unwrap_err();
     assert!(e.to_string().contains("not covered"), "{e}");
 }
+
+#[test]
+fn random_stream_is_pinned() {
+    // ChaCha8Rng::seed_from_u64 + raw next_u64 → these values must never change silently (a
+    // change of rand_chacha, of the draw order or of the discretisation shows here).
+    let rao = box_rao();
+    let sea = SeaState::single(
+        Spectrum::PiersonMoskowitz { hs: 1.0, tp: 6.0 },
+        0.0,
+        Spreading::None,
+    );
+    let opts = SynthesisOptions {
+        duration: 600.0,
+        dt: 0.5,
+        seed: 1,
+        n_frequencies: 32,
+        ..Default::default()
+    };
+    let (m, r) = synthesize(&rao, &sea, &opts).unwrap();
+    let c = r.components[0];
+    println!("{:?} {:.17e}", c, m.position(Dof::Heave)[100]);
+    assert_eq!(format!("{:.12e}", c.phase), PIN_PHASE);
+    assert_eq!(format!("{:.12e}", m.position(Dof::Heave)[100]), PIN_HEAVE);
+}
+
+const PIN_PHASE: &str = "3.748298163698e0";
+const PIN_HEAVE: &str = "2.264471143187e-1";

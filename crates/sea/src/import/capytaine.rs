@@ -69,6 +69,15 @@ impl NcArray {
                     })
                 }
             };
+            if i >= *size {
+                return Err(SeaError::NetCdf {
+                    file: file.into(),
+                    message: format!(
+                        "variable `{}`: index {i} out of range for dimension `{name}` of size {size} (coordinate and dimension lengths disagree)",
+                        self.name
+                    ),
+                });
+            }
             flat = flat * size + i;
         }
         Ok(flat)
