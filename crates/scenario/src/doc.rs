@@ -42,7 +42,7 @@ pub enum Val {
     Bool(bool),
     /// Array.
     Arr(Vec<Node>),
-    /// Table (ordered as in the file).
+    /// Table (keys in the parser's order, not necessarily the file's; spans give the order).
     Tab(Vec<(String, Node)>),
 }
 
@@ -108,8 +108,8 @@ impl Doc {
             FileError {
                 file: file.into(),
                 line,
-                key: "(syntax)".into(),
-                message: e.message().trim().to_string(),
+                key: syntax_key(text, line),
+                message: format!("TOML syntax error: {}", e.message().trim()),
             }
         })?;
         let span = parsed.span();
@@ -508,9 +508,11 @@ impl Doc {
         }
     }
 
-    /// The first leaf key that was never read, as an error ("unknown key").
+    /// The first key (in file order) that was never read, as an error ("unknown key"). A
+    /// `{ value, unit, ... }` parameter table counts as one key.
     pub fn check_unused(&self) -> Result<(), FileError> {
         let used = self.used.borrow();
+        let mut first: Option<(usize, String)> = None;
         let mut stack = vec![(String::new(), &self.root)];
         while let Some((path, n)) = stack.pop() {
             if !path.is_empty()
@@ -523,8 +525,8 @@ impl Doc {
                 continue;
             }
             match &n.val {
-                Val::Tab(t) => {
-                    for (k, c) in t.iter().rev() {
+                Val::Tab(t) if path.is_empty() || !t.iter().any(|(k, _)| k == "value") => {
+                    for (k, c) in t {
                         let p = if path.is_empty() {
                             k.clone()
                         } else {
@@ -534,25 +536,32 @@ impl Doc {
                     }
                 }
                 Val::Arr(a) if a.iter().all(|x| matches!(x.val, Val::Tab(_))) && !a.is_empty() => {
-                    for (i, c) in a.iter().enumerate().rev() {
+                    for (i, c) in a.iter().enumerate() {
                         stack.push((format!("{path}[{i}]"), c));
                     }
                 }
                 _ => {
-                    let (file, line) = match self.origin(&path) {
-                        Some((f, l)) => (f.to_string(), l),
-                        None => (self.file.clone(), line_of(&self.text, n.span.start)),
-                    };
-                    return Err(FileError {
-                        file,
-                        line,
-                        key: path.clone(),
-                        message: "unknown key (misspelt, or not used by this model)".into(),
-                    });
+                    if first.as_ref().is_none_or(|(pos, _)| n.span.start < *pos) {
+                        first = Some((n.span.start, path));
+                    }
                 }
             }
         }
-        Ok(())
+        match first {
+            None => Ok(()),
+            Some((pos, path)) => {
+                let (file, line) = match self.origin(&path) {
+                    Some((f, l)) => (f.to_string(), l),
+                    None => (self.file.clone(), line_of(&self.text, pos)),
+                };
+                Err(FileError {
+                    file,
+                    line,
+                    key: path,
+                    message: "unknown key (misspelt, or not used by this model)".into(),
+                })
+            }
+        }
     }
 }
 
@@ -582,6 +591,45 @@ fn find_mut<'a>(root: &'a mut Node, key: &str) -> Option<&'a mut Node> {
         }
     }
     Some(cur)
+}
+
+/// Best guess of the key on 1-based `line` of a file that does not parse: the last table
+/// header above it and the key left of `=` ("(syntax)" when there is none).
+fn syntax_key(text: &str, line: usize) -> String {
+    let mut table = String::new();
+    for (i, l) in text.lines().enumerate() {
+        let t = l.trim();
+        let header = t.starts_with('[').then(|| {
+            t.trim_start_matches('[')
+                .split(']')
+                .next()
+                .unwrap_or("")
+                .trim()
+                .to_string()
+        });
+        if i + 1 == line {
+            if let Some(h) = header {
+                return if h.is_empty() { "(syntax)".into() } else { h };
+            }
+            let key = t.split('=').next().unwrap_or("").trim().trim_matches('"');
+            if t.contains('=') && !key.is_empty() {
+                return if table.is_empty() {
+                    key.to_string()
+                } else {
+                    format!("{table}.{key}")
+                };
+            }
+            return if table.is_empty() {
+                "(syntax)".into()
+            } else {
+                table
+            };
+        }
+        if let Some(h) = header {
+            table = h;
+        }
+    }
+    "(syntax)".into()
 }
 
 /// 1-based line number of byte offset `pos`.
