@@ -4,7 +4,8 @@
 Sources of gw-sea values:
   * the committed golden table crates/sea/tests/data/spectra_golden.csv (always), which the Rust
     test crates/sea/tests/spectra_golden.rs keeps equal to the code;
-  * if `cargo` is on PATH, a fresh run of `cargo run -p gw-sea --example spectrum -- --golden`
+  * if `cargo` is on PATH, a fresh run of `cargo run --release -p gw-sea --example spectrum --
+    --golden` (release: reuses what `cargo test --release` built)
     (skip with GW_SEA_NO_CARGO=1).
 
 Independent references:
@@ -168,7 +169,7 @@ def test_fresh_cargo_output_equals_golden(golden):
     if os.environ.get("GW_SEA_NO_CARGO") or shutil.which("cargo") is None:
         pytest.skip("cargo not available (or GW_SEA_NO_CARGO set)")
     out = subprocess.run(
-        ["cargo", "run", "-q", "-p", "gw-sea", "--example", "spectrum", "--", "--golden"],
+        ["cargo", "run", "--release", "-q", "-p", "gw-sea", "--example", "spectrum", "--", "--golden"],
         cwd=ROOT, capture_output=True, text=True, timeout=1800, check=True,
     ).stdout
     rows, mom = parse(out)

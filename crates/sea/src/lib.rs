@@ -24,6 +24,8 @@
 //! ```
 
 #![deny(missing_docs)]
+// Units are written in brackets ("[m]", "[rad/s]"), which rustdoc would take for links.
+#![allow(rustdoc::broken_intra_doc_links)]
 
 pub mod error;
 pub mod import;
