@@ -166,7 +166,7 @@ pub fn torsethaugen_part_density(omega: f64, part: &TorsethaugenPart) -> f64 {
 }
 
 impl Spectrum {
-    /// Checks the parameters: Hs > 0, Tp > 0 (finite), γ ≥ 1 (finite) if given.
+    /// Checks the parameters: Hs > 0, Tp > 0 (finite), 1 ≤ γ ≤ 20 if given.
     pub fn validate(&self) -> Result<()> {
         let (hs, tp) = self.hs_tp();
         if !(hs.is_finite() && hs > 0.0) {
@@ -176,8 +176,12 @@ impl Spectrum {
             return Err(SeaError::param("spectrum tp", tp, "finite Tp > 0 s"));
         }
         if let Spectrum::Jonswap { gamma: Some(g), .. } = self {
-            if !(g.is_finite() && *g >= 1.0) {
-                return Err(SeaError::param("jonswap gamma", g, "finite γ ≥ 1"));
+            if !(g.is_finite() && (1.0..=20.0).contains(g)) {
+                return Err(SeaError::param(
+                    "jonswap gamma",
+                    g,
+                    "1 ≤ γ ≤ 20 (A_γ = 1 − 0.287 ln γ turns negative at γ ≈ 32.6)",
+                ));
             }
         }
         Ok(())
@@ -410,6 +414,20 @@ impl Spreading {
             })
             .collect();
         let total: f64 = out.iter().map(|x| x.1).sum();
+        if !(total.is_finite() && total > 0.0) {
+            // Spreading far narrower than the quadrature resolves: all energy in the sector(s)
+            // nearest the mean heading.
+            let best = out.iter().map(|x| x.0.abs()).fold(f64::INFINITY, f64::min);
+            let near: Vec<usize> = (0..n).filter(|&j| out[j].0.abs() <= best + 1e-12).collect();
+            for (j, x) in out.iter_mut().enumerate() {
+                x.1 = if near.contains(&j) {
+                    1.0 / near.len() as f64
+                } else {
+                    0.0
+                };
+            }
+            return out;
+        }
         for x in &mut out {
             x.1 /= total;
         }
@@ -627,6 +645,10 @@ mod tests {
             }
         }
         assert_eq!(Spreading::None.discretize(9), vec![(0.0, 1.0)]);
+        // Extremely narrow spreading with an even number of sectors: no NaN.
+        let d = Spreading::Cos2s { s: 1e7 }.discretize(4);
+        let sum: f64 = d.iter().map(|x| x.1).sum();
+        assert!((sum - 1.0).abs() < 1e-12 && d.iter().all(|x| x.1.is_finite()));
     }
 
     #[test]
@@ -642,6 +664,13 @@ mod tests {
         .validate()
         .is_err());
         assert!(Spreading::Cos2s { s: f64::NAN }.validate().is_err());
+        assert!(Spectrum::Jonswap {
+            hs: 1.0,
+            tp: 8.0,
+            gamma: Some(40.0)
+        }
+        .validate()
+        .is_err());
         assert!(SeaState { components: vec![] }.validate().is_err());
     }
 }

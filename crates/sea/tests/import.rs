@@ -328,3 +328,40 @@ fn heading_not_covered_without_symmetry() {
     let e = r.response(0.5, 270f64.to_radians()).unwrap_err();
     assert!(matches!(e, SeaError::HeadingNotCovered { .. }), "{e}");
 }
+
+#[test]
+fn truncated_and_garbled_files_never_panic() {
+    let t = box_text();
+    let lines: Vec<&str> = t.lines().collect();
+    for n in 0..lines.len() {
+        let cut = lines[..n].join("\n");
+        let _ = parse(&cut);
+        // Cut in the middle of a line, too.
+        if let Some(l) = lines.get(n) {
+            let half = format!("{cut}\n{}", &l[..l.len() / 2]);
+            let _ = parse(&half);
+        }
+    }
+    for junk in [
+        "",
+        "\n\n",
+        "=",
+        "format =",
+        "a,b,c\n1,2,3",
+        "\u{0}\u{1}\u{2}",
+        "#\n#\n",
+    ] {
+        assert!(parse(junk).is_err());
+    }
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"));
+    let p = dir.join("garbage.4");
+    std::fs::write(&p, "1 2 3\nx y z a b c d\n").unwrap();
+    assert!(read_wamit_4_with(&p, &WamitOptions::new(1.0)).is_err());
+    // A truncated NetCDF file.
+    let bytes = std::fs::read(data("box_barge.nc")).unwrap();
+    for frac in [0.1, 0.5, 0.9] {
+        let p = dir.join(format!("cut_{frac}.nc"));
+        std::fs::write(&p, &bytes[..(bytes.len() as f64 * frac) as usize]).unwrap();
+        assert!(read_capytaine_nc(&p).is_err());
+    }
+}
