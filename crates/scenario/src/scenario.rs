@@ -192,7 +192,11 @@ pub fn from_doc(d: &Doc) -> Result<Scenario, Error> {
     if !(dt > 0.0 && dt <= 0.01) {
         return Err(d.err("simulation.step", "must lie in (0, 10 ms]").into());
     }
-    let settle_time = d.num_or("simulation.settle_time", Dim::Time, 2.0)?;
+    let settle_time = if d.has("simulation.settle_time") {
+        d.nonneg("simulation.settle_time", Dim::Time)?
+    } else {
+        2.0
+    };
     let start = Initial {
         slew: d.num_or("start.slew_angle", Dim::Angle, std::f64::consts::FRAC_PI_2)?,
         luff: d.num_or("start.luffing_angle", Dim::Angle, 0.0)?,

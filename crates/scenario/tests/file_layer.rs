@@ -274,6 +274,65 @@ fn scenario_defaults() {
 }
 
 #[test]
+fn impossible_scenario_values_are_refused() {
+    for (table, line, key, word) in [
+        (
+            "[simulation]",
+            "settle_time = -1",
+            "simulation.settle_time",
+            "negative",
+        ),
+        (
+            "[simulation]",
+            "step = { value = 20, unit = \"ms\" }",
+            "simulation.step",
+            "10 ms",
+        ),
+        (
+            "[scenario]",
+            "mode = \"harbour\"",
+            "scenario.mode",
+            "offshore",
+        ),
+        (
+            "[scenario]",
+            "gangway_mode = \"ptx\"",
+            "scenario.gangway_mode",
+            "chm",
+        ),
+        ("[output]", "format = \"xlsx\"", "output.format", "parquet"),
+        (
+            "[output]",
+            "plots = \"yes\"",
+            "output.plots",
+            "true or false",
+        ),
+        (
+            "[controller]",
+            "amc_on_time = -2",
+            "controller.amc_on_time",
+            "negative",
+        ),
+        ("[motion.ramp]", "b = 1", "motion.ramp.a", "missing"),
+        (
+            "[[motion.sine]]",
+            "dof = \"roll\"\nperiod = 0\namplitude = 1",
+            "motion.sine[0].period",
+            "positive",
+        ),
+    ] {
+        let text = format!(
+            "[scenario]\nname = \"t\"\nduration = 1\n{}\n{line}\n",
+            if table == "[scenario]" { "" } else { table }
+        );
+        let e = file_err(scenario_of(&text).unwrap_err());
+        assert_eq!(e.key, key, "{e}");
+        assert!(e.message.contains(word), "{e}");
+        assert!(e.line >= 4, "{e}");
+    }
+}
+
+#[test]
 fn log_interval_must_be_a_multiple_of_the_step() {
     let e = file_err(
         scenario_of(&format!("{SHORT}[output]\nlog_interval = {{ value = 25, unit = \"ms\" }}\n[simulation]\nstep = {{ value = 2, unit = \"ms\" }}\n"))
