@@ -258,6 +258,7 @@ impl MechParams {
     fn boom_body(
         &self,
         theta: f64,
+        sc: (f64, f64),
         td: f64,
         sd: f64,
         b: [f64; 3],
@@ -267,13 +268,17 @@ impl MechParams {
         s: f64,
     ) -> BodyKin {
         let bb = if on_tls { [b[0] + s, b[1], b[2]] } else { b };
-        let c = self.boom_point(theta, bb);
-        let rel = c - self.hinge();
-        let rel = Vector3::new(rel.x, 0.0, rel.z);
+        let (sn, cs) = sc;
+        // rotation by θ in the x–z plane (same as `rot`, with sin/cos computed once per call)
+        let rel = Vector3::new(cs * bb[0] - sn * bb[2], 0.0, sn * bb[0] + cs * bb[2]);
+        let c = Vector3::new(
+            self.geometry.hinge[0] + rel.x,
+            self.hinge_y + bb[1],
+            self.geometry.hinge[1] + rel.z,
+        );
         let jt = perp(rel);
-        let e = rot(theta, [1.0, 0.0]);
         let js = if on_tls {
-            Vector3::new(e[0], 0.0, e[1])
+            Vector3::new(cs, 0.0, sn)
         } else {
             Vector3::zeros()
         };
@@ -296,6 +301,7 @@ impl MechParams {
 
     fn bodies(&self, theta: f64, s: f64, td: f64, sd: f64, out: &mut Vec<BodyKin>) {
         out.clear();
+        let sc = theta.sin_cos();
         let mf = &self.main_frame;
         out.push(BodyKin {
             mass: mf.mass,
@@ -310,6 +316,7 @@ impl MechParams {
         });
         out.push(self.boom_body(
             theta,
+            sc,
             td,
             sd,
             self.boom.cog,
@@ -320,6 +327,7 @@ impl MechParams {
         ));
         out.push(self.boom_body(
             theta,
+            sc,
             td,
             sd,
             self.telescope.cog,
@@ -331,6 +339,7 @@ impl MechParams {
         for pm in &self.payloads {
             out.push(self.boom_body(
                 theta,
+                sc,
                 td,
                 sd,
                 pm.position,
@@ -402,8 +411,14 @@ impl MechParams {
                 }
             }
         }
-        let sol = mm.lu().solve(&rhs).unwrap_or_else(Vector3::zeros);
-        [sol[0], sol[1], sol[2]]
+        // M is symmetric positive definite: Cholesky (3×3, no pivoting needed)
+        match mm.cholesky() {
+            Some(ch) => {
+                let sol = ch.solve(&rhs);
+                [sol[0], sol[1], sol[2]]
+            }
+            None => [0.0; 3],
+        }
     }
 
     /// Generalized mass matrix M(q) and generalized inertial + gravity forces F(q, q̇, base).
