@@ -208,7 +208,7 @@ impl Model {
             }
         }
         for (i, n) in self.luffing.nodes.iter().enumerate() {
-            if n.fixed_pressure.is_none() && !(n.volume > 0.0) {
+            if n.fixed_pressure.is_none() && (n.volume.is_nan() || n.volume <= 0.0) {
                 return Err(bad(
                     &format!("hydraulics.nodes[{i}].volume"),
                     "every state node needs a positive volume",

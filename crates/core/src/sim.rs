@@ -45,6 +45,7 @@ pub struct PlantAux {
 }
 
 /// Evaluates the plant derivative `dx = f(t, x)` for held inputs.
+#[allow(clippy::too_many_arguments)] // the plant interface: model, inputs, t, x, dx, two scratches, audit flag
 pub fn rhs(
     m: &Model,
     inp: &PlantInputs,
@@ -305,7 +306,7 @@ impl Data {
 
 /// First half of a step: PLC scan if due, output latency, drive delay line.
 pub fn step_begin(m: &Model, d: &mut Data) {
-    if d.step % m.plc.scan_steps as u64 == 0 {
+    if d.step.is_multiple_of(m.plc.scan_steps as u64) {
         let inp = d.plc_inputs(m);
         let sp = control::scan(&m.plc, &m.mech, &inp, &mut d.plc, m.scan_time());
         d.pending.push(sp);

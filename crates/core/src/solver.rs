@@ -16,6 +16,9 @@
 
 use nalgebra::{DMatrix, DVector};
 
+/// The right-hand side `f(t, x, dx)` the integrator calls.
+pub type Rhs<'a> = dyn FnMut(f64, &[f64], &mut [f64]) + 'a;
+
 /// Newton iteration settings.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct NewtonOptions {
@@ -124,7 +127,7 @@ fn wrms(d: &[f64], y: &[f64], atol: &[f64], rtol: f64) -> (f64, usize) {
 /// residual, which handles the strongly nonlinear opening of check valves and compensators.
 #[allow(clippy::too_many_arguments)]
 fn newton(
-    f: &mut dyn FnMut(f64, &[f64], &mut [f64]),
+    f: &mut Rhs,
     t1: f64,
     gh: f64,
     c: &[f64],
@@ -143,7 +146,7 @@ fn newton(
 
 #[allow(clippy::too_many_arguments)]
 fn newton_from(
-    f: &mut dyn FnMut(f64, &[f64], &mut [f64]),
+    f: &mut Rhs,
     t1: f64,
     gh: f64,
     c: &[f64],
@@ -174,9 +177,9 @@ fn newton_from(
             break;
         }
         let mut finite = true;
-        for i in 0..n {
-            y[i] += st.rhs[i];
-            finite &= y[i].is_finite();
+        for (yi, di) in y.iter_mut().zip(st.rhs.iter()) {
+            *yi += di;
+            finite &= yi.is_finite();
         }
         let (norm, worst) = wrms(st.rhs.as_slice(), y, atol, opt.rtol);
         last = SolveFailure {
@@ -246,14 +249,7 @@ fn newton_from(
 }
 
 /// Fills `st.rhs` with −G(y) = −(y − c − γh·f(t1, y)).
-fn residual(
-    f: &mut dyn FnMut(f64, &[f64], &mut [f64]),
-    t1: f64,
-    gh: f64,
-    c: &[f64],
-    y: &[f64],
-    st: &mut SolverState,
-) {
+fn residual(f: &mut Rhs, t1: f64, gh: f64, c: &[f64], y: &[f64], st: &mut SolverState) {
     f(t1, y, &mut st.f1);
     st.stats.rhs_evals += 1;
     st.stats.newton_iters += 1;
@@ -272,13 +268,7 @@ fn factor(st: &mut SolverState, gh: f64) {
     st.lu_gamma_h = gh;
 }
 
-fn jacobian(
-    f: &mut dyn FnMut(f64, &[f64], &mut [f64]),
-    t: f64,
-    y: &mut [f64],
-    st: &mut SolverState,
-    atol: &[f64],
-) {
+fn jacobian(f: &mut Rhs, t: f64, y: &mut [f64], st: &mut SolverState, atol: &[f64]) {
     let n = y.len();
     f(t, y, &mut st.f0);
     for j in 0..n {
@@ -299,7 +289,7 @@ fn jacobian(
 
 /// Advances `x` from `t` to `t + h` (one BDF2 step, or backward Euler without history).
 pub fn step(
-    f: &mut dyn FnMut(f64, &[f64], &mut [f64]),
+    f: &mut Rhs,
     t: f64,
     h: f64,
     x: &mut [f64],
@@ -322,8 +312,8 @@ pub fn step(
         // stays second order (docs/integration.md).
         f(t, x, &mut st.f0);
         st.stats.rhs_evals += 1;
-        for i in 0..n {
-            st.x_prev[i] = x[i] - h * st.f0[i];
+        for ((p, xi), fi) in st.x_prev.iter_mut().zip(x.iter()).zip(&st.f0) {
+            *p = xi - h * fi;
         }
     }
     st.inputs_changed = false;

@@ -71,8 +71,8 @@ impl RunStats {
         self.luff = [self.luff[0].min(th), self.luff[1].max(th)];
         self.stroke = [self.stroke[0].min(s), self.stroke[1].max(s)];
         let p = [o.p_total(), o.p_pump, o.p_accu, o.p_tls.abs()];
-        for k in 0..4 {
-            self.p_peak[k] = self.p_peak[k].max(p[k]);
+        for (peak, now) in self.p_peak.iter_mut().zip(p) {
+            *peak = peak.max(now);
         }
         self.acc_min = [self.acc_min[0].min(o.v_fluid), self.acc_min[1].min(o.p_acc)];
         self.supply_min = self.supply_min.min(d.hydraulics().p[m.roles.supply]);

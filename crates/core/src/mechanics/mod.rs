@@ -255,6 +255,7 @@ impl MechParams {
         g.k - self.cyl_closed_length
     }
 
+    #[allow(clippy::too_many_arguments)] // one body's kinematics from the shared joint state
     fn boom_body(
         &self,
         theta: f64,
