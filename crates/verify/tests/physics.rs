@@ -464,3 +464,16 @@ fn initial_state_is_static_equilibrium() {
     );
     assert!((d.x[sx::S] - m.initial.stroke).abs() < 1e-3);
 }
+
+/// Closed-loop stability guard for every luffing and telescoping test: a limit cycle of the
+/// feedback with the oil-column or rope mode shows up as a tip error far above the few
+/// centimetres the feed-forward leaves (docs/model.md §Gains).
+#[test]
+fn all_quayside_tests_track_within_5_cm() {
+    for id in gw_scenario::quayside::all_2d_ids() {
+        let m = quayside_model(&id.to_string(), |_| {});
+        let mut worst: f64 = 0.0;
+        run(&m, 20, |_, o| worst = worst.max(o.tip_error_norm()));
+        assert!(worst < 0.05, "test {id}: tip error up to {worst:.3} m");
+    }
+}
