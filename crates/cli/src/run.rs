@@ -122,6 +122,7 @@ pub fn execute(mut sc: Scenario, out: &Path, opt: &Options) -> Result<(), Failur
     let model = sc.compile().map_err(Failure::Input)?;
     let model_json = serde_json::to_string(&model).map_err(out_err)?;
     let hash = format!("{:016x}", fnv1a(model_json.as_bytes()));
+    let out_existed = out.exists();
     std::fs::create_dir_all(out).map_err(|e| {
         out_err(format!(
             "cannot create output directory {}: {e}",
@@ -157,6 +158,11 @@ pub fn execute(mut sc: Scenario, out: &Path, opt: &Options) -> Result<(), Failur
         }
         Err(e) => {
             let _ = std::fs::remove_dir_all(&staging);
+            if !out_existed {
+                // the run created the directory: leave nothing behind (remove_dir only
+                // removes it if it is still empty)
+                let _ = std::fs::remove_dir(out);
+            }
             Err(e)
         }
     }
