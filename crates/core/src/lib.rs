@@ -20,6 +20,7 @@ pub mod hydraulics;
 pub mod mechanics;
 pub mod model;
 pub mod motion;
+pub mod sensors;
 pub mod signals;
 pub mod sim;
 pub mod solver;

@@ -8,7 +8,9 @@
 pub mod doc;
 pub mod params;
 pub mod quayside;
+pub mod replay;
 pub mod scenario;
+pub mod sea;
 pub mod units;
 
 pub use doc::FileError;

@@ -398,7 +398,7 @@ impl MechParams {
         q_force: [f64; 3],
         work: &mut MechWork,
     ) -> [f64; 3] {
-        let (m, f) = self.mass_and_forces(q, qd, base, work);
+        let (m, f) = self.mass_and_forces_of(q, qd, base, active, work);
         let mut mm = Matrix3::identity();
         let mut rhs = Vector3::zeros();
         for k in 0..3 {
@@ -433,6 +433,19 @@ impl MechParams {
         q: [f64; 3],
         qd: [f64; 3],
         base: &BaseMotion,
+        work: &mut MechWork,
+    ) -> (Matrix3<f64>, Vector3<f64>) {
+        self.mass_and_forces_of(q, qd, base, [true; 3], work)
+    }
+
+    /// As [`MechParams::mass_and_forces`], filling only the rows and columns of the `active`
+    /// joints (the others are left zero).
+    pub fn mass_and_forces_of(
+        &self,
+        q: [f64; 3],
+        qd: [f64; 3],
+        base: &BaseMotion,
+        active: [bool; 3],
         work: &mut MechWork,
     ) -> (Matrix3<f64>, Vector3<f64>) {
         let [psi, theta, s] = q;
@@ -474,8 +487,14 @@ impl MechParams {
             let lin = (gr - a0) * b.mass;
             let iw = [imul(&pw[0]), imul(&pw[1]), Vector3::zeros()];
             for k in 0..3 {
+                if !active[k] {
+                    continue;
+                }
                 ff[k] += pv[k].dot(&lin) - pw[k].dot(&gyro);
                 for j in k..3 {
+                    if !active[j] {
+                        continue;
+                    }
                     let v = b.mass * pv[k].dot(&pv[j]) + pw[k].dot(&iw[j]);
                     mm[(k, j)] += v;
                     if j != k {
