@@ -275,7 +275,8 @@ fn simulate(
         sinks.finish().map_err(out_err)?;
         drop(sinks);
         let wall_s = wall.elapsed().as_secs_f64();
-        let summary = summary_json(m, &d, &stats, wall_s);
+        let mut summary = summary_json(m, &d, &stats, wall_s);
+        add_statistics(&mut summary, sc, &stats);
         gw_record::write_json_atomic(dir.join("summary.json"), &summary).map_err(out_err)?;
         gw_record::write_json_atomic(dir.join("meta.json"), &meta).map_err(out_err)?;
         files.push("summary.json".into());
@@ -304,6 +305,45 @@ fn simulate(
 fn r(v: f64, digits: i32) -> f64 {
     let f = 10f64.powi(digits);
     (v * f).round() / f
+}
+
+/// Adds per-signal statistics (mean, std, min, max, most probable maximum, display units) and
+/// the sea-state self-check to the summary.
+fn add_statistics(summary: &mut Value, sc: &Scenario, s: &RunStats) {
+    let deg = 180.0 / std::f64::consts::PI;
+    let mut stats = serde_json::Map::new();
+    for (t, (name, unit)) in s.tracks.iter().zip(RunStats::TRACKED) {
+        let (scale, du) = match unit {
+            "rad" => (deg, "deg"),
+            "rad/s" => (deg, "deg_per_s"),
+            "W" => (1e-3, "kw"),
+            "Pa" => (1e-5, "bar"),
+            "m/s" => (1.0, "m_per_s"),
+            _ => (1.0, unit),
+        };
+        stats.insert(
+            format!("{name}_{du}"),
+            json!({
+                "mean": r(t.mean * scale, 6),
+                "std": r(t.std() * scale, 6),
+                "min": r(t.min * scale, 6),
+                "max": r(t.max * scale, 6),
+                "most_probable_max": t.mpm().map(|v| r(v * scale, 6)),
+                "upcrossings": t.upcrossings,
+            }),
+        );
+    }
+    summary["statistics"] = Value::Object(stats);
+    if let Some(c) = &sc.sea_check {
+        summary["sea_state"] = json!({
+            "hm0_spectral_m": r(c.hm0_spectral, 5),
+            "hm0_record_m": r(c.hm0_record, 5),
+            "hm0_relative_error": r((c.hm0_record - c.hm0_spectral) / c.hm0_spectral, 6),
+            "worst_variance_relative_error": r(c.worst_variance_error, 6),
+            "wave_components": c.components,
+            "rao_reference_point_m": c.reference_point,
+        });
+    }
 }
 
 fn summary_json(m: &Model, d: &Data, s: &RunStats, wall: f64) -> Value {

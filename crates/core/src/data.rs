@@ -61,6 +61,10 @@ pub struct Data {
     pub settling: bool,
     /// Energy and mass audit.
     pub audit: Audit,
+    /// MRU model state (when the model has one).
+    pub mru: Option<crate::sensors::MruState>,
+    /// The MRU's output now (what the PLC reads) and its validity.
+    pub mru_out: (crate::motion::Pose, bool),
     /// Fluid mass in the circuit at t = 0 [kg].
     pub mass0: f64,
     /// Stored elastic fluid energy at t = 0 [J].

@@ -129,6 +129,9 @@ pub struct Model {
     pub plc: PlcParams,
     /// Vessel motion (offshore) or MRU signal (quayside).
     pub excitation: Excitation,
+    /// MRU model between the true motion and the PLC; `None` = ideal (the PLC sees the
+    /// excitation exactly).
+    pub mru: Option<crate::sensors::MruParams>,
     /// Start configuration.
     pub initial: Initial,
     /// Ambient values for the log.
@@ -157,6 +160,9 @@ fn positive(key: &str, v: f64) -> Result<()> {
 impl Model {
     /// Lays out the state vector and checks the model; fills `n_states` and `atol`.
     pub fn compile(mut self) -> Result<Self> {
+        if let Some(p) = &self.mru {
+            p.validate()?;
+        }
         positive("simulation.dt", self.opt.dt)?;
         positive("simulation.duration", self.opt.duration)?;
         if self.opt.log_every == 0 {

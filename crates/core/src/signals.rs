@@ -40,8 +40,12 @@ const LITRE: f64 = 1e3;
 pub struct Outputs {
     /// Time [s].
     pub time: f64,
-    /// Vessel pose (offshore) / MRU signal (quayside).
+    /// True vessel pose (offshore) / imposed MRU signal (quayside).
     pub pose: Pose,
+    /// What the MRU reports (= `pose` for an ideal MRU).
+    pub mru: Pose,
+    /// MRU status (valid).
+    pub mru_valid: bool,
     /// True (offshore) or virtual (quayside) tip position in G [m].
     pub tip: [f64; 3],
     /// Tip error w.r.t. the locked reference in G [m] (zero before the lock).
@@ -124,9 +128,16 @@ pub fn outputs(m: &Model, d: &mut Data) -> Outputs {
         * crate::mechanics::rot_z(x[sx::PSI])
         * crate::mechanics::rot_y(-x[sx::THETA]);
     let ew = r_gw.transpose() * err;
+    let (mru, mru_valid) = if d.mru.is_some() {
+        d.mru_out
+    } else {
+        (pose, true)
+    };
     let mut o = Outputs {
         time: d.time,
         pose,
+        mru,
+        mru_valid,
         tip: tip.into(),
         tip_error: err.into(),
         tip_error_w: ew.into(),
@@ -320,8 +331,8 @@ pub fn visit(
             u,
             du,
             sc,
-            "vessel motion at the MRU reference point (MRU signal)",
-            o.pose.eta[k],
+            "vessel motion at the MRU reference point, as the MRU reports it",
+            o.mru.eta[k],
         );
     }
     s(
@@ -332,6 +343,47 @@ pub fn visit(
         DEG,
         "heading offset (not modelled: 0)",
         0.0,
+    );
+    let tnames = [
+        "True surge",
+        "True sway",
+        "True heave",
+        "True roll",
+        "True pitch",
+        "True heading",
+    ];
+    let tkeys = [
+        "true_surge",
+        "true_sway",
+        "true_heave",
+        "true_roll",
+        "true_pitch",
+        "true_heading",
+    ];
+    for k in 0..6 {
+        let (u, du, sc) = if k < 3 {
+            ("m", "m", 1.0)
+        } else {
+            ("rad", "deg", DEG)
+        };
+        s(
+            tnames[k],
+            tkeys[k],
+            u,
+            du,
+            sc,
+            "true vessel motion at the MRU reference point",
+            o.pose.eta[k],
+        );
+    }
+    s(
+        "MRU valid",
+        "mru_valid",
+        "-",
+        "-",
+        1.0,
+        "MRU status (1 valid, 0 dropout)",
+        if o.mru_valid { 1.0 } else { 0.0 },
     );
     let snames = [
         "Surge speed",
@@ -361,8 +413,8 @@ pub fn visit(
             u,
             du,
             sc,
-            "vessel motion rate at the MRU reference point (MRU signal)",
-            o.pose.eta_d[k],
+            "vessel motion rate at the MRU reference point, as the MRU reports it",
+            o.mru.eta_d[k],
         );
     }
     s(

@@ -88,14 +88,19 @@ pub fn rhs(
     let q_th = (f_hyd + f_other) * g.arm;
     let base = match m.mode {
         Mode::Quayside => BaseMotion::still(m.gravity),
-        Mode::Offshore => {
-            let pose = m.excitation.eval(t);
-            pose.base_motion(
-                &Vector3::from(m.plc.mru_point),
-                &Vector3::from(m.plc.equipment_point),
-                m.gravity,
-            )
-        }
+        Mode::Offshore => match mech.base_cache {
+            Some((tc, b)) if tc == t => b,
+            _ => {
+                let pose = m.excitation.eval(t);
+                let b = pose.base_motion(
+                    &Vector3::from(m.plc.mru_point),
+                    &Vector3::from(m.plc.equipment_point),
+                    m.gravity,
+                );
+                mech.base_cache = Some((t, b));
+                b
+            }
+        },
     };
     let qdd = mp.accelerations(
         [psi, th, s],
@@ -206,6 +211,8 @@ impl Data {
             tls_encoder_offset: s0 - x[sx::U],
             settling: true,
             audit: Audit::default(),
+            mru: m.mru.as_ref().map(crate::sensors::MruState::new),
+            mru_out: (m.excitation.eval(0.0), true),
             mass0: 0.0,
             stored0: 0.0,
             hyd: circ.scratch(),
@@ -292,11 +299,16 @@ impl Data {
         Ok(())
     }
 
-    /// PLC inputs at the current instant (MRU = excitation; encoders = true joints).
+    /// PLC inputs at the current instant (MRU output, or the excitation itself for an ideal
+    /// MRU; encoders = true joints).
     pub fn plc_inputs(&self, m: &Model) -> PlcInputs {
         PlcInputs {
             t: self.time,
-            mru: m.excitation.eval(self.time),
+            mru: if self.mru.is_some() {
+                self.mru_out.0
+            } else {
+                m.excitation.eval(self.time)
+            },
             luff: self.x[sx::THETA],
             tls: self.x[sx::U] + self.tls_encoder_offset,
             slew: self.x[sx::PSI],
@@ -304,8 +316,12 @@ impl Data {
     }
 }
 
-/// First half of a step: PLC scan if due, output latency, drive delay line.
+/// First half of a step: MRU sample, PLC scan if due, output latency, drive delay line.
 pub fn step_begin(m: &Model, d: &mut Data) {
+    if let (Some(p), Some(st)) = (&m.mru, d.mru.as_mut()) {
+        let truth = m.excitation.eval(d.time);
+        d.mru_out = st.sample(p, d.step, m.opt.dt, &truth);
+    }
     if d.step.is_multiple_of(m.plc.scan_steps as u64) {
         let inp = d.plc_inputs(m);
         let sp = control::scan(&m.plc, &m.mech, &inp, &mut d.plc, m.scan_time());

@@ -5,9 +5,68 @@ use crate::data::Data;
 use crate::model::{sx, Model};
 use crate::signals::Outputs;
 
+/// Running statistics of one signal: mean, standard deviation (Welford), extremes, and the
+/// number of up-crossings of the running mean, from which the most probable maximum of a
+/// narrow-band Gaussian process follows as `mean + σ·√(2 ln N)` (Rayleigh peaks, N cycles:
+/// DNV-RP-C205 §3.5.11 / Ochi; `gw_sea::stats::most_probable_maximum`).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Track {
+    /// Samples.
+    pub n: u64,
+    /// Mean.
+    pub mean: f64,
+    /// Σ(x − mean)² (Welford).
+    pub m2: f64,
+    /// Minimum.
+    pub min: f64,
+    /// Maximum.
+    pub max: f64,
+    /// Up-crossings of the running mean.
+    pub upcrossings: u64,
+    above: bool,
+}
+
+impl Track {
+    /// Adds a sample.
+    pub fn add(&mut self, x: f64) {
+        if self.n == 0 {
+            self.min = x;
+            self.max = x;
+        }
+        self.n += 1;
+        let d = x - self.mean;
+        self.mean += d / self.n as f64;
+        self.m2 += d * (x - self.mean);
+        self.min = self.min.min(x);
+        self.max = self.max.max(x);
+        let above = x > self.mean;
+        if above && !self.above && self.n > 1 {
+            self.upcrossings += 1;
+        }
+        self.above = above;
+    }
+
+    /// Standard deviation.
+    pub fn std(&self) -> f64 {
+        if self.n < 2 {
+            0.0
+        } else {
+            (self.m2 / (self.n - 1) as f64).sqrt()
+        }
+    }
+
+    /// Most probable maximum over the recorded duration (None with fewer than 2 cycles).
+    pub fn mpm(&self) -> Option<f64> {
+        let n = self.upcrossings as f64;
+        (n >= 2.0).then(|| self.mean + self.std() * (2.0 * n.ln()).sqrt())
+    }
+}
+
 /// Accumulated statistics of a run (SI).
 #[derive(Clone, Debug, PartialEq)]
 pub struct RunStats {
+    /// Per-signal statistics, in the order of [`RunStats::TRACKED`].
+    pub tracks: [Track; 7],
     /// Samples counted for the tip error (after the reference lock).
     pub n_err: u64,
     /// Σ|ε|² [m²].
@@ -37,9 +96,21 @@ pub struct RunStats {
 }
 
 impl RunStats {
+    /// Names and SI units of the tracked signals.
+    pub const TRACKED: [(&'static str, &'static str); 7] = [
+        ("tip_error", "m"),
+        ("luffing_angle", "rad"),
+        ("luffing_rate", "rad/s"),
+        ("telescoping_stroke", "m"),
+        ("telescoping_speed", "m/s"),
+        ("power_total", "W"),
+        ("supply_pressure", "Pa"),
+    ];
+
     /// Empty statistics for samples every `dt_sample` seconds.
     pub fn new(dt_sample: f64) -> Self {
         Self {
+            tracks: [Track::default(); 7],
             n_err: 0,
             err_sq: 0.0,
             err_max: 0.0,
@@ -68,6 +139,20 @@ impl RunStats {
         }
         let th = d.x[sx::THETA];
         let s = d.x[sx::S];
+        if d.plc.ref_point.is_some() {
+            self.tracks[0].add(o.tip_error_norm());
+        }
+        let now = [
+            th,
+            d.x[sx::THETA_D],
+            s,
+            d.x[sx::S_D],
+            o.p_total(),
+            d.hydraulics().p[m.roles.supply],
+        ];
+        for (t, v) in self.tracks[1..].iter_mut().zip(now) {
+            t.add(v);
+        }
         self.luff = [self.luff[0].min(th), self.luff[1].max(th)];
         self.stroke = [self.stroke[0].min(s), self.stroke[1].max(s)];
         let p = [o.p_total(), o.p_pump, o.p_accu, o.p_tls.abs()];
@@ -105,5 +190,29 @@ impl RunStats {
     pub fn err_w_rms(&self) -> [f64; 2] {
         let n = self.n_err.max(1) as f64;
         [(self.err_w_sq[0] / n).sqrt(), (self.err_w_sq[1] / n).sqrt()]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn track_mean_std_and_mpm_of_a_sine() {
+        let mut t = Track::default();
+        let n = 100_000;
+        for i in 0..n {
+            t.add((i as f64 * 0.01).sin() * 2.0 + 1.0);
+        }
+        assert!((t.mean - 1.0).abs() < 1e-3);
+        assert!((t.std() - 2.0 / 2f64.sqrt()).abs() < 1e-3);
+        // 1000 s / (2π/1 s) ≈ 159 cycles
+        assert!(
+            (t.upcrossings as f64 - 159.0).abs() <= 1.0,
+            "{}",
+            t.upcrossings
+        );
+        assert!(t.mpm().unwrap() > t.mean);
+        assert!((t.max - 3.0).abs() < 1e-6);
     }
 }

@@ -212,6 +212,8 @@ pub fn scenario(id_text: &str) -> Result<Scenario, Error> {
             parquet: false,
             plots: true,
         },
+        mru: None,
+        sea_check: None,
         origin: format!("quayside {}", t.id),
         lines: Vec::new(),
     })

@@ -82,6 +82,10 @@ pub struct Scenario {
     pub gangway_mode: u8,
     /// Outputs.
     pub output: OutputSpec,
+    /// MRU model (`None` = ideal).
+    pub mru: Option<MruSpec>,
+    /// Self-check of the sea-state synthesis, when the motion is a sea state.
+    pub sea_check: Option<SeaCheck>,
     /// Source of the scenario (file name or `quayside <id>`), for messages and metadata.
     pub origin: String,
     /// Lines of the scenario's own keys in its file (for errors found when compiling).
@@ -148,6 +152,213 @@ impl Scenario {
 }
 
 const DOFS: [&str; 6] = ["surge", "sway", "heave", "roll", "pitch", "yaw"];
+
+/// MRU settings of a scenario (times in seconds; converted to steps at compile).
+#[derive(Clone, Debug, PartialEq)]
+pub struct MruSpec {
+    /// Start from a Kongsberg MRU 5-like unit (else ideal sensors).
+    pub kongsberg_mru5: bool,
+    /// Output interval [s].
+    pub output_interval: f64,
+    /// Latency [s].
+    pub latency: f64,
+    /// Noise seed.
+    pub seed: u64,
+    /// Dropout windows [s].
+    pub dropouts: Vec<(f64, f64)>,
+    /// Roll/pitch noise std override [rad].
+    pub roll_pitch_noise: Option<f64>,
+    /// Heave noise std override [m].
+    pub heave_noise: Option<f64>,
+}
+
+/// The sea-state synthesis self-check carried into the summary (gw-sea's report).
+#[derive(Clone, Debug, PartialEq)]
+pub struct SeaCheck {
+    /// Hm0 from the spectrum [m].
+    pub hm0_spectral: f64,
+    /// Hm0 from the synthesised wave record [m].
+    pub hm0_record: f64,
+    /// Largest relative variance error of a DOF, record vs spectral [-].
+    pub worst_variance_error: f64,
+    /// Number of wave components.
+    pub components: usize,
+    /// RAO reference point (vessel coordinates) [m].
+    pub reference_point: [f64; 3],
+}
+
+fn sea_state(d: &Doc, duration: f64) -> Result<Option<(Excitation, SeaCheck)>, Error> {
+    use crate::sea::{
+        sea_excitation, RaoSource, SeaStateSpec, SpectrumKind, SpreadingSpec, SwellSpec,
+    };
+    if !d.has("sea_state") {
+        return Ok(None);
+    }
+    let k = "sea_state";
+    let spectrum = |key: &str| -> Result<SpectrumKind, Error> {
+        Ok(match d.str_opt(key)?.as_deref() {
+            None | Some("jonswap") => SpectrumKind::Jonswap,
+            Some("pierson-moskowitz") | Some("pm") => SpectrumKind::PiersonMoskowitz,
+            Some("torsethaugen") => SpectrumKind::Torsethaugen,
+            Some(o) => return Err(d.err(key, format!("expected \"jonswap\", \"pierson-moskowitz\" or \"torsethaugen\", got \"{o}\"")).into()),
+        })
+    };
+    let spreading = |base: &str| -> Result<SpreadingSpec, Error> {
+        let key = format!("{base}.spreading");
+        Ok(match d.str_opt(&key)?.as_deref() {
+            None | Some("none") => SpreadingSpec::None,
+            Some("cos2s") => SpreadingSpec::Cos2s {
+                s: d.pos(&format!("{base}.spreading_exponent"), Dim::Dimensionless)?,
+            },
+            Some("cosn") => SpreadingSpec::CosN {
+                n: d.pos(&format!("{base}.spreading_exponent"), Dim::Dimensionless)?,
+            },
+            Some(o) => {
+                return Err(d
+                    .err(
+                        &key,
+                        format!("expected \"none\", \"cos2s\" or \"cosn\", got \"{o}\""),
+                    )
+                    .into())
+            }
+        })
+    };
+    let gamma = |key: &str| -> Result<Option<f64>, Error> {
+        Ok(if d.has(key) {
+            Some(d.pos(key, Dim::Dimensionless)?)
+        } else {
+            None
+        })
+    };
+    let rao =
+        match d.str_opt(&format!("{k}.rao"))?.as_deref() {
+            None | Some("sample_sov") => RaoSource::SampleSov,
+            Some(p) => {
+                let path = d.dir.join(p);
+                if !path.exists() {
+                    return Err(d
+                        .err(
+                            &format!("{k}.rao"),
+                            format!("RAO file `{}` does not exist", path.display()),
+                        )
+                        .into());
+                }
+                match path.extension().and_then(|e| e.to_str()) {
+                    Some("csv") => RaoSource::Csv(path),
+                    Some("nc") => RaoSource::CapytaineNc(path),
+                    Some("4") => RaoSource::Wamit4 {
+                        path,
+                        ulen: d.pos(&format!("{k}.rao_ulen"), Dim::Length)?,
+                    },
+                    _ => return Err(d
+                        .err(
+                            &format!("{k}.rao"),
+                            "expected a .csv (gw-sea table), .nc (Capytaine) or .4 (WAMIT) file",
+                        )
+                        .into()),
+                }
+            }
+        };
+    let swell = if d.has(&format!("{k}.swell")) {
+        let b = format!("{k}.swell");
+        Some(SwellSpec {
+            hs: d.pos(&format!("{b}.hs"), Dim::Length)?,
+            tp: d.pos(&format!("{b}.tp"), Dim::Time)?,
+            gamma: gamma(&format!("{b}.gamma"))?,
+            heading: d.num(&format!("{b}.heading"), Dim::Angle)?,
+            spreading: spreading(&b)?,
+        })
+    } else {
+        None
+    };
+    let seed = d.num_or(&format!("{k}.seed"), Dim::Dimensionless, 0.0)?;
+    if seed < 0.0 || seed.fract() != 0.0 {
+        return Err(d
+            .err(&format!("{k}.seed"), "expected a non-negative integer")
+            .into());
+    }
+    let mut spec = SeaStateSpec {
+        hs: d.pos(&format!("{k}.hs"), Dim::Length)?,
+        tp: d.pos(&format!("{k}.tp"), Dim::Time)?,
+        gamma: gamma(&format!("{k}.gamma"))?,
+        spectrum: spectrum(&format!("{k}.spectrum"))?,
+        heading: d.num(&format!("{k}.heading"), Dim::Angle)?,
+        spreading: spreading(k)?,
+        swell,
+        seed: seed as u64,
+        duration: duration + 10.0,
+        sample_interval: d.num_or(&format!("{k}.sample_interval"), Dim::Time, 0.05)?,
+        rao,
+        ..SeaStateSpec::default()
+    };
+    if d.has(&format!("{k}.reference_point")) {
+        let v = d.vec(&format!("{k}.reference_point"), Dim::Length, 3)?;
+        spec.reference_point = Some([v[0], v[1], v[2]]);
+    }
+    let ex = sea_excitation(&spec).map_err(|e| d.err(k, e.to_string()))?;
+    let r = &ex.report;
+    let worst = r.worst_relative_error();
+    let check = SeaCheck {
+        hm0_spectral: r.hm0_spectral,
+        hm0_record: r.hm0_record,
+        worst_variance_error: worst,
+        components: r.n_components,
+        reference_point: ex.reference_point,
+    };
+    Ok(Some((ex.excitation, check)))
+}
+
+fn mru_spec(d: &Doc) -> Result<Option<MruSpec>, Error> {
+    if !d.has("mru") {
+        return Ok(None);
+    }
+    let model = d.str_opt("mru.model")?;
+    let kongsberg = match model.as_deref() {
+        None | Some("kongsberg_mru5") => true,
+        Some("ideal") => false,
+        Some(o) => {
+            return Err(d
+                .err(
+                    "mru.model",
+                    format!("expected \"kongsberg_mru5\" or \"ideal\", got \"{o}\""),
+                )
+                .into())
+        }
+    };
+    let seed = d.num_or("mru.seed", Dim::Dimensionless, 0.0)?;
+    if seed < 0.0 || seed.fract() != 0.0 {
+        return Err(d.err("mru.seed", "expected a non-negative integer").into());
+    }
+    let mut dropouts = Vec::new();
+    for i in 0..d.len("mru.dropouts")? {
+        let v = d.vec(&format!("mru.dropouts[{i}]"), Dim::Time, 2)?;
+        if v[1] <= v[0] {
+            return Err(d
+                .err(
+                    &format!("mru.dropouts[{i}]"),
+                    "a dropout window needs start < end",
+                )
+                .into());
+        }
+        dropouts.push((v[0], v[1]));
+    }
+    let opt = |key: &str, dim| -> Result<Option<f64>, Error> {
+        Ok(if d.has(key) {
+            Some(d.nonneg(key, dim)?)
+        } else {
+            None
+        })
+    };
+    Ok(Some(MruSpec {
+        kongsberg_mru5: kongsberg,
+        output_interval: d.num_or("mru.output_interval", Dim::Time, 0.01)?,
+        latency: d.num_or("mru.latency", Dim::Time, 0.0)?,
+        seed: seed as u64,
+        dropouts,
+        roll_pitch_noise: opt("mru.roll_pitch_noise", Dim::Angle)?,
+        heave_noise: opt("mru.heave_noise", Dim::Length)?,
+    }))
+}
 
 /// Reads a scenario file.
 pub fn read(path: &std::path::Path) -> Result<Scenario, Error> {
@@ -237,11 +448,53 @@ pub fn from_doc(d: &Doc) -> Result<Scenario, Error> {
     } else {
         None
     };
-    let excitation = if sines.is_empty() {
+    let mut excitation = if sines.is_empty() {
         Excitation::Still
     } else {
         Excitation::Sines { sines, ramp }
     };
+    let mut motion_point = motion_point;
+    let mut mode = mode;
+    if let Some(file) = d.str_opt("motion.file")? {
+        if !matches!(excitation, Excitation::Still) {
+            return Err(d
+                .err(
+                    "motion.file",
+                    "give either a recorded motion file or sines, not both",
+                )
+                .into());
+        }
+        let path = d.dir.join(&file);
+        let opts = crate::replay::ReplayOptions {
+            max_gap: d.num_or("motion.max_gap", Dim::Time, 1.0)?,
+            ..Default::default()
+        };
+        excitation = crate::replay::read_replay(&path, &opts)
+            .map_err(|e| d.err("motion.file", e.to_string()))?;
+    }
+    let sea = sea_state(d, duration)?;
+    let sea_check = match sea {
+        Some((ex, check)) => {
+            if !matches!(excitation, Excitation::Still) {
+                return Err(d
+                    .err(
+                        "sea_state",
+                        "a sea state replaces [motion]: give one or the other",
+                    )
+                    .into());
+            }
+            excitation = ex;
+            if motion_point.is_none() {
+                motion_point = Some(check.reference_point);
+            }
+            if d.str_opt("scenario.mode")?.is_none() {
+                mode = Mode::Offshore;
+            }
+            Some(check)
+        }
+        None => None,
+    };
+    let mru = mru_spec(d)?;
     let amc = d.bool_or("controller.amc", true)?;
     let amc_on_time = if d.has("controller.amc_on_time") {
         Some(d.nonneg("controller.amc_on_time", Dim::Time)?)
@@ -344,6 +597,8 @@ pub fn from_doc(d: &Doc) -> Result<Scenario, Error> {
         amc_on_time,
         gangway_mode,
         output,
+        mru,
+        sea_check,
         origin: d.file.clone(),
         lines,
     })
@@ -490,6 +745,31 @@ pub fn compile(sc: &Scenario, gw: &Gangway) -> Result<Model, Error> {
         },
         plc,
         excitation: sc.excitation.clone(),
+        mru: sc.mru.as_ref().map(|m| {
+            let steps = |t: f64| (t / sc.dt).round().max(0.0) as u32;
+            let mut p = if m.kongsberg_mru5 {
+                gw_core::sensors::MruParams::kongsberg_mru5(
+                    steps(m.output_interval).max(1),
+                    steps(m.latency),
+                    m.seed,
+                )
+            } else {
+                gw_core::sensors::MruParams {
+                    output_interval: steps(m.output_interval).max(1),
+                    latency: steps(m.latency),
+                    seed: m.seed,
+                    ..Default::default()
+                }
+            };
+            p.dropouts = m.dropouts.clone();
+            if let Some(v) = m.roll_pitch_noise {
+                p.roll_pitch.std = v;
+            }
+            if let Some(v) = m.heave_noise {
+                p.heave.abs_std = v;
+            }
+            p
+        }),
         initial: sc.start.clone(),
         ambient: gw.ambient.clone(),
         atol: Vec::new(),

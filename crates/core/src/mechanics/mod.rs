@@ -542,6 +542,9 @@ impl MechParams {
 #[derive(Default)]
 pub struct MechWork {
     bodies: Vec<BodyKin>,
+    /// The base motion of the last evaluation time: every Newton iteration and Jacobian column
+    /// of a step evaluates the excitation at the same t (`sim::rhs`).
+    pub base_cache: Option<(f64, BaseMotion)>,
 }
 
 impl Clone for MechWork {
