@@ -316,6 +316,8 @@ fn add_statistics(summary: &mut Value, sc: &Scenario, s: &RunStats) {
         let (scale, du) = match unit {
             "rad" => (deg, "deg"),
             "rad/s" => (deg, "deg_per_s"),
+            "rad/s2" => (deg, "deg_per_s2"),
+            "m/s2" => (1.0, "m_per_s2"),
             "W" => (1e-3, "kw"),
             "Pa" => (1e-5, "bar"),
             "m/s" => (1.0, "m_per_s"),

@@ -66,7 +66,7 @@ impl Track {
 #[derive(Clone, Debug, PartialEq)]
 pub struct RunStats {
     /// Per-signal statistics, in the order of [`RunStats::TRACKED`].
-    pub tracks: [Track; 7],
+    pub tracks: [Track; 9],
     /// Samples counted for the tip error (after the reference lock).
     pub n_err: u64,
     /// Σ|ε|² [m²].
@@ -97,12 +97,14 @@ pub struct RunStats {
 
 impl RunStats {
     /// Names and SI units of the tracked signals.
-    pub const TRACKED: [(&'static str, &'static str); 7] = [
+    pub const TRACKED: [(&'static str, &'static str); 9] = [
         ("tip_error", "m"),
         ("luffing_angle", "rad"),
         ("luffing_rate", "rad/s"),
+        ("luffing_acceleration", "rad/s2"),
         ("telescoping_stroke", "m"),
         ("telescoping_speed", "m/s"),
+        ("telescoping_acceleration", "m/s2"),
         ("power_total", "W"),
         ("supply_pressure", "Pa"),
     ];
@@ -110,7 +112,7 @@ impl RunStats {
     /// Empty statistics for samples every `dt_sample` seconds.
     pub fn new(dt_sample: f64) -> Self {
         Self {
-            tracks: [Track::default(); 7],
+            tracks: [Track::default(); 9],
             n_err: 0,
             err_sq: 0.0,
             err_max: 0.0,
