@@ -19,12 +19,19 @@ type LS = NalgebraLU<f64>;
 const T_END: f64 = 14.0;
 
 fn model(dt: f64) -> Model {
-    gw_verify::quayside_model("13100", |sc| {
+    let mut m = gw_verify::quayside_model("13100", |sc| {
         sc.dt = dt;
         sc.duration = T_END;
         sc.settle_time = 0.0;
         sc.output.log_interval = 0.02;
-    })
+    });
+    // Newton converged far below the truncation error, so the study sees the method's order
+    // (the default tolerances add an error floor of ~1e-8 rad, well below what matters)
+    m.opt.newton.rtol = 1e-9;
+    for a in m.atol.iter_mut() {
+        *a *= 1e-3;
+    }
+    m
 }
 
 /// Our integrator: state at T_END.
@@ -81,9 +88,9 @@ fn reference() -> Vec<f64> {
         }
     };
     let x0 = d.x.clone();
-    let atol: Vec<f64> = m.atol.iter().map(|a| a * 0.01).collect();
+    let atol: Vec<f64> = m.atol.iter().map(|a| a * 0.1).collect();
     let problem = OdeBuilder::<M>::new()
-        .rtol(1e-9)
+        .rtol(1e-11)
         .atol(atol)
         .rhs_implicit(f, jv)
         .init(
