@@ -337,12 +337,40 @@ fn add_statistics(summary: &mut Value, sc: &Scenario, s: &RunStats) {
     }
     summary["statistics"] = Value::Object(stats);
     if let Some(c) = &sc.sea_check {
+        let std_of = |which: usize| -> serde_json::Map<String, Value> {
+            [
+                "surge_m",
+                "sway_m",
+                "heave_m",
+                "roll_deg",
+                "pitch_deg",
+                "yaw_deg",
+            ]
+            .iter()
+            .enumerate()
+            .map(|(k, n)| {
+                let v = if which == 0 {
+                    c.dof_std[k].0
+                } else {
+                    c.dof_std[k].1
+                };
+                (
+                    n.to_string(),
+                    json!(r(v * if k < 3 { 1.0 } else { deg }, 6)),
+                )
+            })
+            .collect()
+        };
         summary["sea_state"] = json!({
             "hm0_spectral_m": r(c.hm0_spectral, 5),
             "hm0_record_m": r(c.hm0_record, 5),
             "hm0_relative_error": r((c.hm0_record - c.hm0_spectral) / c.hm0_spectral, 6),
             "worst_variance_relative_error": r(c.worst_variance_error, 6),
             "wave_components": c.components,
+            "heave_hm0_record_m": r(4.0 * c.dof_std[2].0, 5),
+            "heave_hm0_spectral_m": r(4.0 * c.dof_std[2].1, 5),
+            "motion_std_record": std_of(0),
+            "motion_std_spectral": std_of(1),
             "rao_reference_point_m": c.reference_point,
         });
     }

@@ -183,6 +183,9 @@ pub struct SeaCheck {
     pub worst_variance_error: f64,
     /// Number of wave components.
     pub components: usize,
+    /// Per DOF (surge, sway, heave, roll, pitch, yaw): standard deviation of the synthesised
+    /// record and its spectral value [m or rad].
+    pub dof_std: [(f64, f64); 6],
     /// RAO reference point (vessel coordinates) [m].
     pub reference_point: [f64; 3],
 }
@@ -298,11 +301,13 @@ fn sea_state(d: &Doc, duration: f64) -> Result<Option<(Excitation, SeaCheck)>, E
     let ex = sea_excitation(&spec).map_err(|e| d.err(k, e.to_string()))?;
     let r = &ex.report;
     let worst = r.worst_relative_error();
+    let dof_std = std::array::from_fn(|k| (r.dofs[k].record.sqrt(), r.dofs[k].spectral.sqrt()));
     let check = SeaCheck {
         hm0_spectral: r.hm0_spectral,
         hm0_record: r.hm0_record,
         worst_variance_error: worst,
         components: r.n_components,
+        dof_std,
         reference_point: ex.reference_point,
     };
     Ok(Some((ex.excitation, check)))
