@@ -132,7 +132,9 @@ fn main() -> ExitCode {
             cmd: ScenarioCmd::Check { file },
         } => run::check(&file),
         Cmd::Tests => {
-            for id in gw_scenario::quayside::all_2d_ids() {
+            let mut ids = gw_scenario::quayside::all_2d_ids();
+            ids.extend(gw_scenario::quayside::slewing_ids());
+            for id in ids {
                 let sc = gw_scenario::quayside::scenario(&id.to_string())
                     .expect("catalogue ids are valid");
                 run::say(&format!(
@@ -142,7 +144,7 @@ fn main() -> ExitCode {
                     sc.duration
                 ));
             }
-            run::say("12025 12050 12075 12100  slewing (needs the 3-D model, not in this version)");
+            run::say("(slewing tests use a kinematic slewing drive until the 3-D model's hydraulic slewing drive)");
             Ok(())
         }
         Cmd::Params => {

@@ -378,7 +378,7 @@ fn tests_command_lists_the_twelve_2d_tests() {
             t.duration
         );
     }
-    assert!(text.contains("12100") && text.contains("3-D"));
+    assert!(text.contains("12100") && text.contains("slewing"));
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -584,20 +584,33 @@ fn parquet_format() {
 // ---------------------------------------------------------------------------------------------
 
 #[test]
-fn slewing_tests_need_the_3d_model() {
+fn slewing_tests_run_and_compensate() {
+    // App. A table 4 with the kinematic slewing drive: yaw about a COG on the slewing axis is
+    // compensated by slewing alone (the 3-D model adds the hydraulic drive)
     let tmp = tempfile::tempdir().unwrap();
-    for id in ["12025", "12050", "12075", "12100"] {
-        let out = tmp.path().join(id);
-        let o = gangway(&["quayside", id, "--out", p(&out)]);
-        assert_eq!(o.status.code(), Some(2), "{id}: {}", stderr(&o));
-        let e = stderr(&o);
-        assert!(e.contains(id) && e.contains("3-D model"), "{id}: {e}");
-        assert!(!out.exists(), "{id}: created {}", out.display());
-        // an existing output directory is left untouched
-        std::fs::create_dir_all(&out).unwrap();
-        let o = gangway(&["quayside", id, "--out", p(&out)]);
-        assert_eq!(o.status.code(), Some(2));
-        assert!(entries(&out).is_empty(), "{id}: wrote {:?}", entries(&out));
+    let run = |id: &str, amc: &str| {
+        let out = tmp.path().join(format!("{id}-{amc}"));
+        let o = gangway(&[
+            "quayside",
+            id,
+            "--out",
+            p(&out),
+            "--amc",
+            amc,
+            "--no-plots",
+            "-q",
+        ]);
+        assert_eq!(o.status.code(), Some(0), "{id}: {}", stderr(&o));
+        contract_summary(&out)
+    };
+    for id in ["12025", "12100"] {
+        let on = run(id, "on");
+        let off = run(id, "off");
+        assert!(
+            off["tip_error_rms_m"] / on["tip_error_rms_m"] > 5.0,
+            "{id}: on {on:?} off {off:?}"
+        );
+        assert!(on["tip_error_max_m"] < 0.1, "{id}: {on:?}");
     }
 }
 

@@ -30,6 +30,33 @@ pub struct Audit {
     pub tank_mass: f64,
 }
 
+/// A fixed delay of a sampled signal by a whole number of steps (ring buffer).
+#[derive(Clone, Debug, PartialEq)]
+pub struct DelayLine {
+    buf: Vec<f64>,
+    pos: usize,
+}
+
+impl DelayLine {
+    /// A delay of `steps` steps (0 = none), initially holding zeros.
+    pub fn new(steps: usize) -> Self {
+        Self {
+            buf: vec![0.0; steps],
+            pos: 0,
+        }
+    }
+
+    /// Feeds this step's value; returns the value of `steps` steps ago.
+    pub fn push(&mut self, v: f64) -> f64 {
+        if self.buf.is_empty() {
+            return v;
+        }
+        let out = std::mem::replace(&mut self.buf[self.pos], v);
+        self.pos = (self.pos + 1) % self.buf.len();
+        out
+    }
+}
+
 /// The mutable simulation data.
 #[derive(Clone, Debug)]
 pub struct Data {
@@ -48,11 +75,13 @@ pub struct Data {
     /// Set points applied to the plant now.
     pub applied: SetPoints,
     /// Delay line of the drum speed command [m/s].
-    pub tls_delay: Vec<f64>,
-    /// Write position in `tls_delay`.
-    pub tls_delay_pos: usize,
+    pub tls_delay: DelayLine,
     /// Drum payout speed now [m/s].
     pub drum_speed: f64,
+    /// Delay line of the slewing speed command [rad/s].
+    pub slew_delay: DelayLine,
+    /// Slewing speed now [rad/s].
+    pub slew_speed: f64,
     /// Plant inputs of the last step (to detect jumps for the integrator).
     pub last_inputs: crate::sim::PlantInputs,
     /// Drum encoder calibration: reading = payout + offset [m].

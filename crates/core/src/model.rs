@@ -52,10 +52,11 @@ pub struct Options {
     pub newton: NewtonOptions,
 }
 
-/// The telescoping drive (for now an ideal velocity source with a delay, thesis §8.4).
+/// An ideal velocity-source drive with a delay (the telescoping winch, thesis §8.4, and for now
+/// the slewing gear): speed = set point × max speed, delayed.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct TlsDrive {
-    /// Drum payout speed at 100 % set point [m/s].
+pub struct VelocityDrive {
+    /// Speed at 100 % set point [m/s or rad/s].
     pub max_speed: f64,
     /// Delay between set point and drum speed, in steps.
     pub delay_steps: usize,
@@ -124,7 +125,9 @@ pub struct Model {
     /// Roles in the luffing circuit.
     pub roles: Roles,
     /// Telescoping drive.
-    pub tls_drive: TlsDrive,
+    pub tls_drive: VelocityDrive,
+    /// Slewing drive.
+    pub slew_drive: VelocityDrive,
     /// PLC.
     pub plc: PlcParams,
     /// Vessel motion (offshore) or MRU signal (quayside).

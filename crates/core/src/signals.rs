@@ -825,6 +825,15 @@ pub fn visit(
         x[sx::S_D],
     );
     s(
+        "Slew rate",
+        "slew_rate",
+        "rad/s",
+        "deg/s",
+        DEG,
+        "slewing rate (kinematic slewing drive)",
+        d.slew_speed,
+    );
+    s(
         "Drum speed",
         "drum_speed",
         "m/s",

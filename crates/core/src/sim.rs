@@ -27,6 +27,8 @@ pub struct PlantInputs {
     pub luff_cmd: f64,
     /// Drum payout speed [m/s].
     pub drum_speed: f64,
+    /// Slewing speed [rad/s] (kinematic slewing drive).
+    pub slew_speed: f64,
 }
 
 /// Intermediate results of a right-hand-side evaluation that outputs reuse.
@@ -64,7 +66,7 @@ pub fn rhs(
         x[sx::S_D],
         x[sx::U],
         x[sx::PSI],
-        x[sx::PSI_D],
+        inp.slew_speed,
     );
     let g = mp.geometry.at(th);
     let xc = g.k - mp.cyl_closed_length;
@@ -115,8 +117,10 @@ pub fn rhs(
     dx[sx::S] = sd;
     dx[sx::S_D] = qdd[2];
     dx[sx::U] = inp.drum_speed;
+    // the slewing drive is a velocity source (its hydraulics come with the 3-D issue)
     dx[sx::PSI] = psid;
-    dx[sx::PSI_D] = qdd[0];
+    dx[sx::PSI_D] = 0.0;
+    let _ = qdd[0];
     PlantAux {
         cyl_pos: xc,
         cyl_vel: vc,
@@ -196,7 +200,6 @@ impl Data {
                 _ => {}
             }
         }
-        let delay = m.tls_drive.delay_steps.max(1);
         let mut d = Data {
             step: 0,
             time: 0.0,
@@ -204,9 +207,10 @@ impl Data {
             plc: PlcState::default(),
             pending: Vec::new(),
             applied: SetPoints::default(),
-            tls_delay: vec![0.0; delay],
-            tls_delay_pos: 0,
+            tls_delay: crate::data::DelayLine::new(m.tls_drive.delay_steps),
             drum_speed: 0.0,
+            slew_delay: crate::data::DelayLine::new(m.slew_drive.delay_steps),
+            slew_speed: 0.0,
             last_inputs: PlantInputs::default(),
             tls_encoder_offset: s0 - x[sx::U],
             settling: true,
@@ -239,6 +243,7 @@ impl Data {
         let inp = PlantInputs {
             luff_cmd: self.applied.luff,
             drum_speed: self.drum_speed,
+            slew_speed: self.slew_speed,
         };
         let mut dx = std::mem::take(&mut self.dx);
         let aux = rhs(
@@ -330,15 +335,8 @@ pub fn step_begin(m: &Model, d: &mut Data) {
             d.applied = d.pending.remove(0);
         }
     }
-    let cmd = d.applied.tls * m.tls_drive.max_speed;
-    let n = d.tls_delay.len();
-    d.drum_speed = if m.tls_drive.delay_steps == 0 {
-        cmd
-    } else {
-        d.tls_delay[d.tls_delay_pos]
-    };
-    d.tls_delay[d.tls_delay_pos] = cmd;
-    d.tls_delay_pos = (d.tls_delay_pos + 1) % n;
+    d.drum_speed = d.tls_delay.push(d.applied.tls * m.tls_drive.max_speed);
+    d.slew_speed = d.slew_delay.push(d.applied.slew * m.slew_drive.max_speed);
 }
 
 /// Second half of a step: integrate the plant from t to t + dt.
@@ -346,6 +344,7 @@ pub fn step_end(m: &Model, d: &mut Data) -> Result<()> {
     let inp = PlantInputs {
         luff_cmd: d.applied.luff,
         drum_speed: d.drum_speed,
+        slew_speed: d.slew_speed,
     };
     if inp != d.last_inputs {
         d.solver.inputs_changed = true;

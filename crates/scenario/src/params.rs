@@ -26,6 +26,8 @@ pub struct ControllerDefaults {
     pub luff: [f64; 3],
     /// Telescoping PID gains.
     pub tls: [f64; 3],
+    /// Slewing PID gains.
+    pub slew: [f64; 3],
     /// Derivative filter [s].
     pub tf: f64,
     /// Error input filter [s].
@@ -34,6 +36,8 @@ pub struct ControllerDefaults {
     pub luff_limits: [f64; 2],
     /// Telescoping working limits [m].
     pub tls_limits: [f64; 2],
+    /// Slewing working limits [rad].
+    pub slew_limits: [f64; 2],
 }
 
 /// A gangway: everything in a parameter file, in SI.
@@ -57,6 +61,10 @@ pub struct Gangway {
     pub tls_max_speed: f64,
     /// Telescoping drive delay [s].
     pub tls_delay: f64,
+    /// Slewing drive speed at 100 % [rad/s].
+    pub slew_max_speed: f64,
+    /// Slewing drive delay [s].
+    pub slew_delay: f64,
     /// Controller defaults.
     pub controller: ControllerDefaults,
     /// Ambient values.
@@ -196,10 +204,16 @@ pub fn gangway(d: &Doc) -> Result<Gangway, FileError> {
             d.nonneg(&format!("{k}.telescoping_ki"), Dim::PerSecond2)?,
             d.nonneg(&format!("{k}.telescoping_kd"), Dim::Dimensionless)?,
         ],
+        slew: [
+            d.nonneg(&format!("{k}.slewing_kp"), Dim::PerSecond)?,
+            d.nonneg(&format!("{k}.slewing_ki"), Dim::PerSecond2)?,
+            d.nonneg(&format!("{k}.slewing_kd"), Dim::Dimensionless)?,
+        ],
         tf: d.pos(&format!("{k}.derivative_filter"), Dim::Time)?,
         tf_in: d.nonneg(&format!("{k}.error_filter"), Dim::Time)?,
         luff_limits: lim("luffing_limits", Dim::Angle)?,
         tls_limits: lim("telescoping_limits", Dim::Length)?,
+        slew_limits: lim("slewing_limits", Dim::Angle)?,
     };
     let ambient = Ambient {
         oil_temperature: d.num("ambient.oil_temperature", Dim::Temperature)?,
@@ -220,6 +234,8 @@ pub fn gangway(d: &Doc) -> Result<Gangway, FileError> {
         roles,
         tls_max_speed: d.pos("drives.telescoping.max_speed", Dim::Speed)?,
         tls_delay: d.nonneg("drives.telescoping.delay", Dim::Time)?,
+        slew_max_speed: d.pos("drives.slewing.max_speed", Dim::AngularSpeed)?,
+        slew_delay: d.nonneg("drives.slewing.delay", Dim::Time)?,
         controller,
         ambient,
     })

@@ -51,6 +51,11 @@ pub fn all_2d_ids() -> Vec<u32> {
     v
 }
 
+/// The slewing test ids (App. A table 4), run with the kinematic slewing drive.
+pub fn slewing_ids() -> Vec<u32> {
+    SPEEDS.iter().map(|s| 12_000 + s).collect()
+}
+
 /// What a valid test id is, appended to every id error.
 pub const ID_HELP: &str = "a test id has 5 digits: mode (1 PTM, 2 CHM), actuator (1 telescoping, 2 slewing, 3 luffing), speed (025, 050, 075, 100), e.g. 13100 = luffing 100 % PTM; CHM exists only for telescoping; `gangway tests` lists them";
 
@@ -106,9 +111,6 @@ pub fn spec(id_text: &str) -> Result<TestSpec, Error> {
 /// The scenario of a test.
 pub fn scenario(id_text: &str) -> Result<Scenario, Error> {
     let t = spec(id_text)?;
-    if t.actuator == 2 {
-        return Err(Error::Test(format!("test id {}: slewing tests need the 3-D model (slewing drive), which this version does not have yet", t.id)));
-    }
     let period = 2.0 * std::f64::consts::PI * t.amplitude / t.speed;
     let a = if t.actuator == 3 && t.percent == 100 {
         0.41
@@ -122,6 +124,24 @@ pub fn scenario(id_text: &str) -> Result<Scenario, Error> {
     };
     let deg = std::f64::consts::PI / 180.0;
     let (sines, start, point, what) = match t.actuator {
+        // slewing (App. A §2.4.2, table 7): yaw about a COG on the slewing axis, so only the
+        // slewing joint compensates; table 7's Z is lost in the thesis text and does not matter
+        // for a rotation about a vertical axis (the equipment point's height is used)
+        2 => (
+            vec![Sine {
+                dof: 5,
+                amplitude: t.amplitude,
+                period,
+                phase: 0.0,
+            }],
+            Initial {
+                slew: 90.0 * deg,
+                luff: 0.0,
+                stroke: 5.0,
+            },
+            Some([43.3, 0.0, 16.345]),
+            "slewing",
+        ),
         1 => {
             if t.mode == 1 {
                 (

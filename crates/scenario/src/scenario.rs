@@ -8,7 +8,7 @@ use crate::units::Dim;
 use crate::Error;
 use gw_core::control::{PidGains, PlcParams, ValveMap};
 use gw_core::hydraulics::{EdgeKind, Element};
-use gw_core::model::{Initial, Mode, Model, Options, TlsDrive};
+use gw_core::model::{Initial, Mode, Model, Options, VelocityDrive};
 use gw_core::motion::{Excitation, Sine, TanhRamp};
 use gw_core::solver::NewtonOptions;
 use std::path::PathBuf;
@@ -715,15 +715,15 @@ pub fn compile(sc: &Scenario, gw: &Gangway) -> Result<Model, Error> {
         amc_on_time: sc.amc_on_time.unwrap_or(c.amc_on_time),
         luff: gains(c.luff),
         tls: gains(c.tls),
-        slew: gains([0.0; 3]),
+        slew: gains(c.slew),
         luff_valve: valve_map,
         cap_area,
         tls_max_speed: gw.tls_max_speed,
-        slew_max_speed: 3f64.to_radians(),
-        slew_active: false,
+        slew_max_speed: gw.slew_max_speed,
+        slew_active: true,
         luff_limits: c.luff_limits,
         tls_limits: c.tls_limits,
-        slew_limits: [-std::f64::consts::PI * 4.0, std::f64::consts::PI * 4.0],
+        slew_limits: c.slew_limits,
         gangway_mode: sc.gangway_mode,
     };
     let model = Model {
@@ -744,7 +744,11 @@ pub fn compile(sc: &Scenario, gw: &Gangway) -> Result<Model, Error> {
         active: [false, true, true],
         luffing: gw.luffing.clone(),
         roles: gw.roles.clone(),
-        tls_drive: TlsDrive {
+        slew_drive: VelocityDrive {
+            max_speed: gw.slew_max_speed,
+            delay_steps: (gw.slew_delay / sc.dt).round() as usize,
+        },
+        tls_drive: VelocityDrive {
             max_speed: gw.tls_max_speed,
             delay_steps: (gw.tls_delay / sc.dt).round() as usize,
         },

@@ -611,17 +611,13 @@ fn catalogue_ids() {
         assert_eq!(sc.duration, t.duration);
         sc.compile().unwrap();
     }
-    for bad in [
-        "12100", "13101", "33100", "23100", "abc", "1310", "131000", "03100",
-    ] {
+    // slewing tests run with the kinematic slewing drive
+    for id in quayside::slewing_ids() {
+        quayside::scenario(&id.to_string()).unwrap().compile().unwrap();
+    }
+    for bad in ["13101", "33100", "23100", "22100", "abc", "1310", "131000", "03100"] {
         match quayside::scenario(bad) {
-            Err(Error::Test(m)) => {
-                if bad != "12100" {
-                    assert!(m.contains(quayside::ID_HELP), "{bad}: {m}");
-                } else {
-                    assert!(m.contains("3-D"), "{m}");
-                }
-            }
+            Err(Error::Test(m)) => assert!(m.contains(quayside::ID_HELP), "{bad}: {m}"),
             other => panic!("{bad}: {other:?}"),
         }
     }

@@ -109,8 +109,9 @@ fn reference() -> Vec<f64> {
         let now = PlantInputs {
             luff_cmd: d.applied.luff,
             drum_speed: d.drum_speed,
+            slew_speed: d.slew_speed,
         };
-        if now.luff_cmd != last.luff_cmd || now.drum_speed != last.drum_speed {
+        if now != last {
             inputs.set(now);
             let _ = solver.state_mut(); // inputs jumped: restart the multistep history
             last = now;
