@@ -613,9 +613,14 @@ fn catalogue_ids() {
     }
     // slewing tests run with the kinematic slewing drive
     for id in quayside::slewing_ids() {
-        quayside::scenario(&id.to_string()).unwrap().compile().unwrap();
+        quayside::scenario(&id.to_string())
+            .unwrap()
+            .compile()
+            .unwrap();
     }
-    for bad in ["13101", "33100", "23100", "22100", "abc", "1310", "131000", "03100"] {
+    for bad in [
+        "13101", "33100", "23100", "22100", "abc", "1310", "131000", "03100",
+    ] {
         match quayside::scenario(bad) {
             Err(Error::Test(m)) => assert!(m.contains(quayside::ID_HELP), "{bad}: {m}"),
             other => panic!("{bad}: {other:?}"),
