@@ -253,6 +253,13 @@ impl Circuit {
         let rho = 0.5 * (s.rho[a] + s.rho[b]);
         let dp = s.p[a] - s.p[b];
         let mdot = self.law.mass_flow(area, rho, self.fluid.viscosity, dp);
+        self.book(s, a, b, mdot, audit)
+    }
+
+    /// Books a mass flow `mdot` [kg/s] from node a to node b: node balances, upstream volume
+    /// flow and (auditing) the exact dissipated power `ṁ·(h_a − h_b)`.
+    #[inline]
+    fn book(&self, s: &mut HydScratch, a: usize, b: usize, mdot: f64, audit: bool) -> ElemFlow {
         s.mdot_net[a] -= mdot;
         s.mdot_net[b] += mdot;
         let up = if mdot >= 0.0 { a } else { b };
@@ -407,18 +414,7 @@ impl Circuit {
     ) -> ElemFlow {
         let rho = 0.5 * (s.rho[a] + s.rho[b]);
         let mdot = rho * g * (s.p[a] - s.p[b]);
-        s.mdot_net[a] -= mdot;
-        s.mdot_net[b] += mdot;
-        let up = if mdot >= 0.0 { a } else { b };
-        let mut f = ElemFlow {
-            mdot,
-            q: mdot / s.rho[up],
-            ..Default::default()
-        };
-        if audit {
-            f.loss = mdot * (self.fluid.enthalpy(s.p[a]) - self.fluid.enthalpy(s.p[b]));
-        }
-        f
+        self.book(s, a, b, mdot, audit)
     }
 
     /// Force [N] of cylinder element `ei` from the last evaluation.
