@@ -233,6 +233,7 @@ pub fn scenario(id_text: &str) -> Result<Scenario, Error> {
             plots: true,
         },
         mru: None,
+        payloads: Vec::new(),
         sea_check: None,
         origin: format!("quayside {}", t.id),
         lines: Vec::new(),

@@ -84,6 +84,8 @@ pub struct Scenario {
     pub output: OutputSpec,
     /// MRU model (`None` = ideal).
     pub mru: Option<MruSpec>,
+    /// Point masses on the gangway (live load on the walkway, hook load), `[[payload]]`.
+    pub payloads: Vec<PayloadSpec>,
     /// Self-check of the sea-state synthesis, when the motion is a sea state.
     pub sea_check: Option<SeaCheck>,
     /// Source of the scenario (file name or `quayside <id>`), for messages and metadata.
@@ -152,6 +154,19 @@ impl Scenario {
 }
 
 const DOFS: [&str; 6] = ["surge", "sway", "heave", "roll", "pitch", "yaw"];
+
+/// A point mass of a scenario (`[[payload]]`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct PayloadSpec {
+    /// Name.
+    pub name: String,
+    /// Mass [kg].
+    pub mass: f64,
+    /// Body it rides on.
+    pub carrier: gw_core::mechanics::Carrier,
+    /// Position in boom coordinates [m] (telescope: at zero stroke); `None` = at the tip.
+    pub position: Option<[f64; 3]>,
+}
 
 /// MRU settings of a scenario (times in seconds; converted to steps at compile).
 #[derive(Clone, Debug, PartialEq)]
@@ -500,6 +515,44 @@ pub fn from_doc(d: &Doc) -> Result<Scenario, Error> {
         None => None,
     };
     let mru = mru_spec(d)?;
+    let mut payloads = Vec::new();
+    for i in 0..d.len("payload")? {
+        let k = format!("payload[{i}]");
+        let carrier = match d.str_opt(&format!("{k}.carrier"))?.as_deref() {
+            None | Some("telescope") => gw_core::mechanics::Carrier::Telescope,
+            Some("boom") => gw_core::mechanics::Carrier::Boom,
+            Some(o) => {
+                return Err(d
+                    .err(
+                        &format!("{k}.carrier"),
+                        format!("expected \"telescope\" or \"boom\", got \"{o}\""),
+                    )
+                    .into())
+            }
+        };
+        let position = if d.has(&format!("{k}.position")) {
+            let v = d.vec(&format!("{k}.position"), Dim::Length, 3)?;
+            Some([v[0], v[1], v[2]])
+        } else {
+            None
+        };
+        if position.is_none() && carrier == gw_core::mechanics::Carrier::Boom {
+            return Err(d
+                .err(
+                    &format!("{k}.position"),
+                    "a payload on the boom needs a position (boom coordinates)",
+                )
+                .into());
+        }
+        payloads.push(PayloadSpec {
+            name: d
+                .str_opt(&format!("{k}.name"))?
+                .unwrap_or_else(|| format!("payload {i}")),
+            mass: d.pos(&format!("{k}.mass"), Dim::Mass)?,
+            carrier,
+            position,
+        });
+    }
     let amc = d.bool_or("controller.amc", true)?;
     let amc_on_time = if d.has("controller.amc_on_time") {
         Some(d.nonneg("controller.amc_on_time", Dim::Time)?)
@@ -603,6 +656,7 @@ pub fn from_doc(d: &Doc) -> Result<Scenario, Error> {
         gangway_mode,
         output,
         mru,
+        payloads,
         sea_check,
         origin: d.file.clone(),
         lines,
@@ -740,7 +794,17 @@ pub fn compile(sc: &Scenario, gw: &Gangway) -> Result<Model, Error> {
         },
         mode: sc.mode,
         gravity: gw.gravity,
-        mech: gw.mech.clone(),
+        mech: {
+            let mut mech = gw.mech.clone();
+            mech.payloads
+                .extend(sc.payloads.iter().map(|p| gw_core::mechanics::PointMass {
+                    name: p.name.clone(),
+                    mass: p.mass,
+                    carrier: p.carrier,
+                    position: p.position.unwrap_or(gw.mech.tip),
+                }));
+            mech
+        },
         active: [false, true, true],
         luffing: gw.luffing.clone(),
         roles: gw.roles.clone(),

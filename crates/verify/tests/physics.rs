@@ -480,3 +480,38 @@ fn all_quayside_tests_track_within_5_cm() {
         assert!(worst < 0.05, "test {id}: tip error up to {worst:.3} m");
     }
 }
+
+/// A 500 kg live load at the tip (`[[payload]]`) is carried by the cylinder: the static cap
+/// pressure rises by m·g·x_tip/(L_c·A_A) (moment balance about the hinge).
+#[test]
+fn live_load_raises_the_static_cap_pressure() {
+    let cap = |mass: f64| {
+        let m = quayside_model("13100", |sc| {
+            sc.settle_time = 0.0;
+            if mass > 0.0 {
+                sc.payloads.push(gw_scenario::scenario::PayloadSpec {
+                    name: "live load".into(),
+                    mass,
+                    carrier: gw_core::mechanics::Carrier::Telescope,
+                    position: None,
+                });
+            }
+        });
+        let d = Data::new(&m).unwrap();
+        (d.x[m.luffing.node_state[m.roles.cap].unwrap()], m)
+    };
+    let (p0, m) = cap(0.0);
+    let (p1, _) = cap(500.0);
+    let cyl = match &m.luffing.elements[m.roles.cylinder] {
+        Element::Cylinder(c) => c.clone(),
+        _ => unreachable!(),
+    };
+    let x_tip = m.mech.tip_length(m.initial.stroke); // horizontal at θ = 0
+    let expected = 500.0 * m.gravity * x_tip / (m.mech.geometry.at(0.0).arm * cyl.area_a);
+    assert!(
+        ((p1 - p0) - expected).abs() / expected < 1e-6,
+        "{} bar vs {} bar",
+        (p1 - p0) / 1e5,
+        expected / 1e5
+    );
+}
