@@ -60,6 +60,9 @@ pub struct VelocityDrive {
     pub max_speed: f64,
     /// Delay between set point and drum speed, in steps.
     pub delay_steps: usize,
+    /// Time constant of the speed response after the delay [s] (used by the slewing drive;
+    /// the telescoping drum follows its delayed set point exactly).
+    pub time_constant: f64,
 }
 
 /// Start configuration.
@@ -166,6 +169,10 @@ impl Model {
         if let Some(p) = &self.mru {
             p.validate()?;
         }
+        positive(
+            "drives.slewing.time_constant",
+            self.slew_drive.time_constant,
+        )?;
         positive("simulation.dt", self.opt.dt)?;
         positive("simulation.duration", self.opt.duration)?;
         if self.opt.log_every == 0 {

@@ -111,6 +111,7 @@ impl Outputs {
 /// Computes the derived quantities at the current state (one audited evaluation).
 pub fn outputs(m: &Model, d: &mut Data) -> Outputs {
     let aux = d.eval_aux(m, true);
+    let p_slew = slewing_power(m, d);
     let h = &d.hyd;
     let c = &m.luffing;
     let x = &d.x;
@@ -148,6 +149,7 @@ pub fn outputs(m: &Model, d: &mut Data) -> Outputs {
         tank_outflow: h.tank_outflow,
         p_cyl: h.work_power,
         p_tls: (aux.ropes.1 - aux.ropes.0) * d.drum_speed,
+        p_slew,
         fluid_mass: c.fluid_mass(x, h),
         stored_energy: c.stored_energy(h),
         ..Default::default()
@@ -177,6 +179,31 @@ pub fn outputs(m: &Model, d: &mut Data) -> Outputs {
         }
     }
     o
+}
+
+/// Power [W] the kinematic slewing drive delivers: the slewing torque is the slew row of
+/// Kane's equations with the joint accelerations of the last evaluation,
+/// `Q_ψ = Σ_j M_ψj q̈_j − F_ψ` (no bearing friction yet), times ψ̇.
+fn slewing_power(m: &Model, d: &mut Data) -> f64 {
+    let x = &d.x;
+    let psid = x[sx::PSI_D];
+    if psid == 0.0 {
+        return 0.0;
+    }
+    let base = match m.mode {
+        crate::model::Mode::Quayside => crate::mechanics::BaseMotion::still(m.gravity),
+        crate::model::Mode::Offshore => m.excitation.eval(d.time).base_motion(
+            &Vector3::from(m.plc.mru_point),
+            &Vector3::from(m.plc.equipment_point),
+            m.gravity,
+        ),
+    };
+    let q = [x[sx::PSI], x[sx::THETA], x[sx::S]];
+    let qd = [psid, x[sx::THETA_D], x[sx::S_D]];
+    let qdd = [d.dx[sx::PSI_D], d.dx[sx::THETA_D], d.dx[sx::S_D]];
+    let (mm, f) = m.mech.mass_and_forces(q, qd, &base, &mut d.mech);
+    let torque = mm[(0, 0)] * qdd[0] + mm[(0, 1)] * qdd[1] + mm[(0, 2)] * qdd[2] - f[0];
+    torque * psid
 }
 
 /// Updates the energy/mass audit with the outputs of the current instant (trapezoid rule).
@@ -831,7 +858,7 @@ pub fn visit(
         "deg/s",
         DEG,
         "slewing rate (kinematic slewing drive)",
-        d.slew_speed,
+        x[sx::PSI_D],
     );
     s(
         "Drum speed",

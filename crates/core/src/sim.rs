@@ -66,7 +66,7 @@ pub fn rhs(
         x[sx::S_D],
         x[sx::U],
         x[sx::PSI],
-        inp.slew_speed,
+        x[sx::PSI_D],
     );
     let g = mp.geometry.at(th);
     let xc = g.k - mp.cyl_closed_length;
@@ -117,9 +117,10 @@ pub fn rhs(
     dx[sx::S] = sd;
     dx[sx::S_D] = qdd[2];
     dx[sx::U] = inp.drum_speed;
-    // the slewing drive is a velocity source (its hydraulics come with the 3-D issue)
+    // the slewing drive is a velocity source with a first-order lag (its hydraulics come with
+    // the 3-D issue); the torque it must deliver follows from Kane's slew row (signals.rs)
     dx[sx::PSI] = psid;
-    dx[sx::PSI_D] = 0.0;
+    dx[sx::PSI_D] = (inp.slew_speed - psid) / m.slew_drive.time_constant;
     let _ = qdd[0];
     PlantAux {
         cyl_pos: xc,

@@ -65,6 +65,8 @@ pub struct Gangway {
     pub slew_max_speed: f64,
     /// Slewing drive delay [s].
     pub slew_delay: f64,
+    /// Slewing drive speed response time constant [s].
+    pub slew_time_constant: f64,
     /// Controller defaults.
     pub controller: ControllerDefaults,
     /// Ambient values.
@@ -236,6 +238,7 @@ pub fn gangway(d: &Doc) -> Result<Gangway, FileError> {
         tls_delay: d.nonneg("drives.telescoping.delay", Dim::Time)?,
         slew_max_speed: d.pos("drives.slewing.max_speed", Dim::AngularSpeed)?,
         slew_delay: d.nonneg("drives.slewing.delay", Dim::Time)?,
+        slew_time_constant: d.pos("drives.slewing.time_constant", Dim::Time)?,
         controller,
         ambient,
     })

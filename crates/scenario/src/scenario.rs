@@ -811,10 +811,12 @@ pub fn compile(sc: &Scenario, gw: &Gangway) -> Result<Model, Error> {
         slew_drive: VelocityDrive {
             max_speed: gw.slew_max_speed,
             delay_steps: (gw.slew_delay / sc.dt).round() as usize,
+            time_constant: gw.slew_time_constant,
         },
         tls_drive: VelocityDrive {
             max_speed: gw.tls_max_speed,
             delay_steps: (gw.tls_delay / sc.dt).round() as usize,
+            time_constant: 0.0,
         },
         plc,
         excitation: sc.excitation.clone(),
