@@ -376,6 +376,16 @@ fn add_statistics(summary: &mut Value, sc: &Scenario, s: &RunStats) {
     }
 }
 
+/// Share of drive `k` in the energy of all three drives (thesis literature split 56/36/8 %).
+fn share(s: &RunStats, k: usize) -> f64 {
+    let total: f64 = s.drive_energy.iter().sum();
+    if total > 0.0 {
+        s.drive_energy[k] / total
+    } else {
+        0.0
+    }
+}
+
 fn summary_json(m: &Model, d: &Data, s: &RunStats, wall: f64) -> Value {
     let deg = 180.0 / std::f64::consts::PI;
     let a = &d.audit;
@@ -394,6 +404,13 @@ fn summary_json(m: &Model, d: &Data, s: &RunStats, wall: f64) -> Value {
         "power_peak_pump_kw": r(s.p_peak[1] / 1e3, 3),
         "power_peak_accumulator_kw": r(s.p_peak[2] / 1e3, 3),
         "power_peak_telescoping_kw": r(s.p_peak[3] / 1e3, 3),
+        "power_peak_slewing_kw": r(s.p_peak[4] / 1e3, 3),
+        "energy_luffing_kj": r(s.drive_energy[0] / 1e3, 3),
+        "energy_telescoping_kj": r(s.drive_energy[1] / 1e3, 3),
+        "energy_slewing_kj": r(s.drive_energy[2] / 1e3, 3),
+        "energy_share_luffing": r(share(s, 0), 4),
+        "energy_share_telescoping": r(share(s, 1), 4),
+        "energy_share_slewing": r(share(s, 2), 4),
         "accumulator_volume_min_l": r(s.acc_min[0] * 1e3, 3),
         "accumulator_pressure_min_bar": r(s.acc_min[1] / 1e5, 3),
         "supply_pressure_min_bar": r(s.supply_min / 1e5, 3),

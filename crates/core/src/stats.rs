@@ -79,8 +79,11 @@ pub struct RunStats {
     pub luff: [f64; 2],
     /// Stroke range [m].
     pub stroke: [f64; 2],
-    /// Peak total, pump, accumulator, |telescoping| power [W].
-    pub p_peak: [f64; 4],
+    /// Peak total, pump, accumulator, |telescoping|, |slewing| power [W].
+    pub p_peak: [f64; 5],
+    /// Energy per drive [J]: luffing (pump + accumulators, positive part), telescoping and
+    /// slewing (∫|P| dt), rectangle rule over the samples.
+    pub drive_energy: [f64; 3],
     /// Minimum accumulator fluid volume [m³] and gas pressure [Pa].
     pub acc_min: [f64; 2],
     /// Minimum supply pressure [Pa].
@@ -119,7 +122,8 @@ impl RunStats {
             err_w_sq: [0.0; 2],
             luff: [f64::INFINITY, f64::NEG_INFINITY],
             stroke: [f64::INFINITY, f64::NEG_INFINITY],
-            p_peak: [0.0; 4],
+            p_peak: [0.0; 5],
+            drive_energy: [0.0; 3],
             acc_min: [f64::INFINITY; 2],
             supply_min: f64::INFINITY,
             saturated: [0.0; 2],
@@ -157,7 +161,21 @@ impl RunStats {
         }
         self.luff = [self.luff[0].min(th), self.luff[1].max(th)];
         self.stroke = [self.stroke[0].min(s), self.stroke[1].max(s)];
-        let p = [o.p_total(), o.p_pump, o.p_accu, o.p_tls.abs()];
+        let p = [
+            o.p_total(),
+            o.p_pump,
+            o.p_accu,
+            o.p_tls.abs(),
+            o.p_slew.abs(),
+        ];
+        let luff = (o.p_pump + o.p_accu).max(0.0);
+        for (e, pw) in self
+            .drive_energy
+            .iter_mut()
+            .zip([luff, o.p_tls.abs(), o.p_slew.abs()])
+        {
+            *e += pw * self.dt_sample;
+        }
         for (peak, now) in self.p_peak.iter_mut().zip(p) {
             *peak = peak.max(now);
         }
