@@ -515,3 +515,63 @@ fn live_load_raises_the_static_cap_pressure() {
         expected / 1e5
     );
 }
+
+/// With AMC off and the pedestal still, the (virtual) tip must move exactly as the rigid-body
+/// transform of the vessel motion, here sinusoids on all six degrees of freedom at once, checked
+/// against nalgebra's own roll-pitch-yaw rotation (independent of `motion.rs`).
+#[test]
+fn amc_off_tip_follows_the_rigid_body_transform_in_six_dof() {
+    use gw_core::motion::{Excitation, Sine};
+    use nalgebra::{Rotation3, Vector3};
+    let sines: Vec<Sine> = (0..6)
+        .map(|k| Sine {
+            dof: k,
+            amplitude: if k < 3 {
+                0.5 + 0.2 * k as f64
+            } else {
+                (1.0 + k as f64).to_radians()
+            },
+            period: 6.0 + 1.7 * k as f64,
+            phase: 0.3 * k as f64,
+        })
+        .collect();
+    let m = quayside_model("13100", |sc| {
+        sc.amc = false;
+        sc.duration = 20.0;
+        sc.excitation = Excitation::Sines {
+            sines: sines.clone(),
+            ramp: None,
+        };
+    });
+    let r_c = Vector3::from(m.plc.mru_point);
+    let r_e = Vector3::from(m.plc.equipment_point);
+    let mut first: Option<(Vector3<f64>, Vector3<f64>)> = None;
+    let mut worst: f64 = 0.0;
+    run(&m, 100, |d, o| {
+        // the joints do not move with the valves closed: the tip is fixed in the vessel
+        let tip_v = r_e
+            + gw_core::mechanics::rot_z(d.x[sx::PSI]) * m.mech.tip_s(d.x[sx::THETA], d.x[sx::S]);
+        let eta: Vec<f64> = (0..6)
+            .map(|k| {
+                sines
+                    .iter()
+                    .filter(|s| s.dof == k)
+                    .map(|s| {
+                        s.amplitude
+                            * (2.0 * std::f64::consts::PI * o.time / s.period + s.phase).sin()
+                    })
+                    .sum()
+            })
+            .collect();
+        let rot = Rotation3::from_euler_angles(eta[3], eta[4], eta[5]);
+        let p = (r_c - r_e) + Vector3::new(eta[0], eta[1], eta[2]) + rot * (tip_v - r_c);
+        let (p_ref, _) = *first.get_or_insert((p, tip_v));
+        let err = Vector3::from(o.tip_error);
+        worst = worst.max((err - (p - p_ref)).norm());
+    });
+    // (1e-7 m: the PLC locks its reference with the drum encoder, not the true stroke)
+    assert!(
+        worst < 1e-6,
+        "tip error differs from the rigid-body transform by {worst} m"
+    );
+}
