@@ -485,10 +485,40 @@ pub fn from_doc(d: &Doc) -> Result<Scenario, Error> {
                 .into());
         }
         let path = d.dir.join(&file);
-        let opts = crate::replay::ReplayOptions {
+        let mut opts = crate::replay::ReplayOptions {
             max_gap: d.num_or("motion.max_gap", Dim::Time, 1.0)?,
             ..Default::default()
         };
+        if d.has("motion.columns") {
+            // a plain table: [motion.columns] <quantity> = { column = "...", unit = "..." }
+            use crate::replay::{ColumnSpec, Columns, Quantity};
+            let mut map = Vec::new();
+            for key in d.keys("motion.columns") {
+                let q = if key == "time" {
+                    Quantity::Time
+                } else if let Some(k) = DOFS.iter().position(|x| *x == key) {
+                    Quantity::Position(k)
+                } else if let Some(k) = key
+                    .strip_suffix("_speed")
+                    .and_then(|b| DOFS.iter().position(|x| *x == b))
+                {
+                    Quantity::Rate(k)
+                } else {
+                    return Err(d
+                        .err(
+                            &format!("motion.columns.{key}"),
+                            "expected time, surge, sway, heave, roll, pitch, yaw or <dof>_speed",
+                        )
+                        .into());
+                };
+                map.push(ColumnSpec {
+                    header: d.str(&format!("motion.columns.{key}.column"))?,
+                    quantity: q,
+                    unit: d.str(&format!("motion.columns.{key}.unit"))?,
+                });
+            }
+            opts.columns = Columns::Map(map);
+        }
         excitation = crate::replay::read_replay(&path, &opts)
             .map_err(|e| d.err("motion.file", e.to_string()))?;
     }

@@ -125,3 +125,27 @@ fn recorded_motion_replays_and_refuses_missing_files() {
         .to_string();
     assert!(e.contains("motion.file") && e.contains("nope.csv"), "{e}");
 }
+
+#[test]
+fn plain_table_replays_through_a_column_map() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut csv = String::from("t,phi,y\n");
+    for i in 0..=200 {
+        let t = i as f64 * 0.1;
+        csv += &format!("{t},{},{}\n", 3.0 * (0.5 * t).sin(), 0.2 * t);
+    }
+    std::fs::write(dir.path().join("plain.csv"), csv).unwrap();
+    let text = "[scenario]\nduration = { value = 15, unit = \"s\" }\n[motion]\nfile = \"plain.csv\"\n[motion.columns]\ntime = { column = \"t\", unit = \"s\" }\nroll = { column = \"phi\", unit = \"deg\" }\nsway = { column = \"y\", unit = \"m\" }\n";
+    let sc = parse(text, dir.path()).unwrap();
+    let p = sc.excitation.eval(4.0);
+    assert!(
+        (p.eta[3] - 3f64.to_radians() * 2f64.sin()).abs() < 1e-4,
+        "{}",
+        p.eta[3]
+    );
+    assert!((p.eta[1] - 0.8).abs() < 1e-9);
+    let e = parse(&text.replace("roll = {", "rol = {"), dir.path())
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("motion.columns.rol"), "{e}");
+}
