@@ -38,6 +38,16 @@ pub struct ControllerDefaults {
     pub tls_limits: [f64; 2],
     /// Slewing working limits [rad].
     pub slew_limits: [f64; 2],
+    /// Luffing alarm limits in personnel transfer mode [rad].
+    pub luff_alarm_ptm: [f64; 2],
+    /// Luffing alarm limits in crane hook mode [rad].
+    pub luff_alarm_chm: [f64; 2],
+    /// Telescoping alarm limits [m].
+    pub tls_alarm: [f64; 2],
+    /// Slewing alarm limits relative to the lock [rad].
+    pub slew_alarm: [f64; 2],
+    /// Warning margins (luffing [rad], telescoping [m], slewing [rad]).
+    pub warn_margin: [f64; 3],
 }
 
 /// A gangway: everything in a parameter file, in SI.
@@ -216,6 +226,15 @@ pub fn gangway(d: &Doc) -> Result<Gangway, FileError> {
         luff_limits: lim("luffing_limits", Dim::Angle)?,
         tls_limits: lim("telescoping_limits", Dim::Length)?,
         slew_limits: lim("slewing_limits", Dim::Angle)?,
+        luff_alarm_ptm: lim("luffing_alarm_ptm", Dim::Angle)?,
+        luff_alarm_chm: lim("luffing_alarm_chm", Dim::Angle)?,
+        tls_alarm: lim("telescoping_alarm", Dim::Length)?,
+        slew_alarm: lim("slewing_alarm", Dim::Angle)?,
+        warn_margin: [
+            d.pos(&format!("{k}.luffing_warning_margin"), Dim::Angle)?,
+            d.pos(&format!("{k}.telescoping_warning_margin"), Dim::Length)?,
+            d.pos(&format!("{k}.slewing_warning_margin"), Dim::Angle)?,
+        ],
     };
     let ambient = Ambient {
         oil_temperature: d.num("ambient.oil_temperature", Dim::Temperature)?,

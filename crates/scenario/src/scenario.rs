@@ -809,6 +809,16 @@ pub fn compile(sc: &Scenario, gw: &Gangway) -> Result<Model, Error> {
         tls_limits: c.tls_limits,
         slew_limits: c.slew_limits,
         gangway_mode: sc.gangway_mode,
+        safety: gw_core::control::safety::SafetyLimits {
+            luff: if sc.gangway_mode == 2 {
+                c.luff_alarm_chm
+            } else {
+                c.luff_alarm_ptm
+            },
+            tls: c.tls_alarm,
+            slew: c.slew_alarm,
+            warn_margin: c.warn_margin,
+        },
     };
     let model = Model {
         name: sc.name.clone(),

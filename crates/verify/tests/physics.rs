@@ -575,3 +575,46 @@ fn amc_off_tip_follows_the_rigid_body_transform_in_six_dof() {
         "tip error differs from the rigid-body transform by {worst} m"
     );
 }
+
+/// Alarm limits of App. A table 11: a luffing test pushed to ±19.5° raises a luffing warning
+/// 1° before the ±18° limit and an alarm beyond it, each logged with its time; 13100 (±9°)
+/// raises no luffing event.
+#[test]
+fn luffing_alarm_limits_warn_then_alarm() {
+    use gw_core::control::safety::{Axis, Level};
+    use gw_core::motion::{Excitation, Sine};
+    let events = |amp_deg: f64| {
+        let m = quayside_model("13100", |sc| {
+            sc.duration = 30.0;
+            sc.excitation = Excitation::Sines {
+                sines: vec![Sine {
+                    dof: 3,
+                    amplitude: amp_deg.to_radians(),
+                    period: 25.0,
+                    phase: 0.0,
+                }],
+                ramp: None,
+            };
+        });
+        let d = run(&m, 1000, |_, _| {});
+        d.plc
+            .safety
+            .events
+            .into_iter()
+            .filter(|e| e.axis == Axis::Luffing)
+            .collect::<Vec<_>>()
+    };
+    let ev = events(19.5);
+    let levels: Vec<Level> = ev.iter().map(|e| e.level).collect();
+    assert!(
+        levels.starts_with(&[Level::Warning, Level::Alarm, Level::Warning, Level::Normal]),
+        "{ev:?}"
+    );
+    assert!(ev.windows(2).all(|w| w[0].time < w[1].time));
+    assert!(
+        (ev[1].value.to_degrees().abs() - 18.0).abs() < 0.2,
+        "alarm at {} deg",
+        ev[1].value.to_degrees()
+    );
+    assert!(events(9.0).is_empty());
+}

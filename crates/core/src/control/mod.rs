@@ -20,6 +20,7 @@
 //! The reference point is locked when AMC switches on (App. B "FixAmcRef").
 
 pub mod pid;
+pub mod safety;
 
 use crate::mechanics::{rot_y, rot_z, MechParams};
 use crate::motion::Pose;
@@ -113,6 +114,8 @@ pub struct PlcParams {
     pub slew_limits: [f64; 2],
     /// Gangway mode for the log (1 PTM, 2 CHM).
     pub gangway_mode: u8,
+    /// Alarm limits (App. A table 11) and warning margins.
+    pub safety: safety::SafetyLimits,
 }
 
 /// What the PLC reads at a scan.
@@ -183,6 +186,10 @@ pub struct PlcState {
     pub last_sat: [f64; 3],
     /// Variables of the last scan.
     pub log: PlcLog,
+    /// Alarm levels and events.
+    pub safety: safety::SafetyState,
+    /// Slew angle when the reference locked [rad].
+    pub slew_lock: f64,
 }
 
 /// Runs one PLC scan of period `dt_scan` [s]; returns the set points it computes.
@@ -202,6 +209,7 @@ pub fn scan(
     let v_ind = inp.mru.point_velocity(&tip_v, &r_c);
     if st.ref_point.is_none() && inp.t >= p.amc_on_time - 1e-12 {
         st.ref_point = Some([tip_g.x, tip_g.y, tip_g.z]);
+        st.slew_lock = inp.slew;
     }
     let amc = p.amc_enabled && st.ref_point.is_some();
     let eps = st
@@ -271,6 +279,15 @@ pub fn scan(
     out.tls = limit(out.tls.clamp(-1.0, 1.0), inp.tls, p.tls_limits);
     out.slew = limit(out.slew.clamp(-1.0, 1.0), inp.slew, p.slew_limits);
     log.total = out;
+    if st.ref_point.is_some() {
+        p.safety.check(
+            &mut st.safety,
+            inp.t,
+            inp.luff,
+            inp.tls,
+            inp.slew - st.slew_lock,
+        );
+    }
     st.log = log;
     out
 }
