@@ -186,7 +186,10 @@ fn simulate(
         "scenario": sc.name,
         "origin": sc.origin,
         "scenario_hash": hash,
-        "seed": Value::Null,
+        "seed": {
+            "sea_state": sc.sea_check.as_ref().map(|c| c.seed),
+            "mru": sc.mru.as_ref().map(|m| m.seed),
+        },
         "mode": format!("{:?}", m.mode),
         "dt_s": m.opt.dt,
         "scan_time_s": m.scan_time(),

@@ -203,6 +203,8 @@ pub struct SeaCheck {
     pub dof_std: [(f64, f64); 6],
     /// RAO reference point (vessel coordinates) [m].
     pub reference_point: [f64; 3],
+    /// Seed of the random phases.
+    pub seed: u64,
 }
 
 fn sea_state(d: &Doc, duration: f64) -> Result<Option<(Excitation, SeaCheck)>, Error> {
@@ -324,6 +326,7 @@ fn sea_state(d: &Doc, duration: f64) -> Result<Option<(Excitation, SeaCheck)>, E
         components: r.n_components,
         dof_std,
         reference_point: ex.reference_point,
+        seed: spec.seed,
     };
     Ok(Some((ex.excitation, check)))
 }
