@@ -284,7 +284,7 @@ fn simulate(
         gw_record::write_json_atomic(dir.join("meta.json"), &meta).map_err(out_err)?;
         files.push("summary.json".into());
         files.push("meta.json".into());
-        let text = summary_text(sc, m, &d, &stats, wall_s);
+        let text = summary_text(sc, m, &stats, wall_s);
         if sc.output.plots {
             let plots = dir.join("plots");
             std::fs::create_dir_all(&plots).map_err(out_err)?;
@@ -396,7 +396,7 @@ fn summary_json(m: &Model, d: &Data, s: &RunStats, wall: f64) -> Value {
     json!({
         "duration_s": m.opt.duration,
         "tip_error_rms_m": r(s.err_rms(), 6),
-        "tip_error_max_m": r(s.err_max, 6),
+        "tip_error_max_m": r(s.err_max(), 6),
         "tip_error_rms_walkway_z_m": r(w[0], 6),
         "tip_error_rms_walkway_x_m": r(w[1], 6),
         "luffing_angle_min_deg": r(s.luff[0] * deg, 4),
@@ -442,7 +442,7 @@ fn summary_json(m: &Model, d: &Data, s: &RunStats, wall: f64) -> Value {
     })
 }
 
-fn summary_text(sc: &Scenario, m: &Model, _d: &Data, s: &RunStats, wall: f64) -> String {
+fn summary_text(sc: &Scenario, m: &Model, s: &RunStats, wall: f64) -> String {
     let deg = 180.0 / std::f64::consts::PI;
     let w = s.err_w_rms();
     let mut t = String::new();
@@ -456,7 +456,7 @@ fn summary_text(sc: &Scenario, m: &Model, _d: &Data, s: &RunStats, wall: f64) ->
     t += &format!(
         "  tip error        rms {:.4} m   max {:.4} m   (walkway z rms {:.4} m, x rms {:.4} m)\n",
         s.err_rms(),
-        s.err_max,
+        s.err_max(),
         w[0],
         w[1]
     );

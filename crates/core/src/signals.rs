@@ -190,14 +190,7 @@ fn slewing_power(m: &Model, d: &mut Data) -> f64 {
     if psid == 0.0 {
         return 0.0;
     }
-    let base = match m.mode {
-        crate::model::Mode::Quayside => crate::mechanics::BaseMotion::still(m.gravity),
-        crate::model::Mode::Offshore => m.excitation.eval(d.time).base_motion(
-            &Vector3::from(m.plc.mru_point),
-            &Vector3::from(m.plc.equipment_point),
-            m.gravity,
-        ),
-    };
+    let base = crate::sim::base_motion(m, d.time);
     let q = [x[sx::PSI], x[sx::THETA], x[sx::S]];
     let qd = [psid, x[sx::THETA_D], x[sx::S_D]];
     let qdd = [d.dx[sx::PSI_D], d.dx[sx::THETA_D], d.dx[sx::S_D]];

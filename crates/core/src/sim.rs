@@ -46,6 +46,19 @@ pub struct PlantAux {
     pub ropes: (f64, f64),
 }
 
+/// The base motion the gangway feels at time `t` [s]: still on the quayside, the excitation's
+/// vessel motion at the equipment point offshore (vessel axes).
+pub fn base_motion(m: &Model, t: f64) -> BaseMotion {
+    match m.mode {
+        Mode::Quayside => BaseMotion::still(m.gravity),
+        Mode::Offshore => m.excitation.eval(t).base_motion(
+            &Vector3::from(m.plc.mru_point),
+            &Vector3::from(m.plc.equipment_point),
+            m.gravity,
+        ),
+    }
+}
+
 /// Evaluates the plant derivative `dx = f(t, x)` for held inputs.
 #[allow(clippy::too_many_arguments)] // the plant interface: model, inputs, t, x, dx, two scratches, audit flag
 pub fn rhs(
@@ -88,21 +101,14 @@ pub fn rhs(
     let (tf, tr) = mp.ropes.tensions(s, sd, u, inp.drum_speed);
     let q_s = tr - tf + mp.tls_friction.force(sd) + mp.tls_stop.force(s, sd, 0.0, mp.stroke_max);
     let q_th = (f_hyd + f_other) * g.arm;
-    let base = match m.mode {
-        Mode::Quayside => BaseMotion::still(m.gravity),
-        Mode::Offshore => match mech.base_cache {
-            Some((tc, b)) if tc == t => b,
-            _ => {
-                let pose = m.excitation.eval(t);
-                let b = pose.base_motion(
-                    &Vector3::from(m.plc.mru_point),
-                    &Vector3::from(m.plc.equipment_point),
-                    m.gravity,
-                );
-                mech.base_cache = Some((t, b));
-                b
-            }
-        },
+    // every Newton iteration and Jacobian column of a step evaluates the base at the same t
+    let base = match mech.base_cache {
+        Some((tc, b)) if tc == t => b,
+        _ => {
+            let b = base_motion(m, t);
+            mech.base_cache = Some((t, b));
+            b
+        }
     };
     let qdd = mp.accelerations(
         [psi, th, s],
@@ -121,7 +127,6 @@ pub fn rhs(
     // the 3-D issue); the torque it must deliver follows from Kane's slew row (signals.rs)
     dx[sx::PSI] = psid;
     dx[sx::PSI_D] = (inp.slew_speed - psid) / m.slew_drive.time_constant;
-    let _ = qdd[0];
     PlantAux {
         cyl_pos: xc,
         cyl_vel: vc,
@@ -239,13 +244,18 @@ impl Data {
         Ok(d)
     }
 
-    /// Evaluates the right-hand side at the current state into the scratch (for outputs).
-    pub(crate) fn eval_aux(&mut self, m: &Model, audit: bool) -> PlantAux {
-        let inp = PlantInputs {
+    /// The plant inputs held now: applied valve set point and the drives' delayed speeds.
+    pub fn plant_inputs(&self) -> PlantInputs {
+        PlantInputs {
             luff_cmd: self.applied.luff,
             drum_speed: self.drum_speed,
             slew_speed: self.slew_speed,
-        };
+        }
+    }
+
+    /// Evaluates the right-hand side at the current state into the scratch (for outputs).
+    pub(crate) fn eval_aux(&mut self, m: &Model, audit: bool) -> PlantAux {
+        let inp = self.plant_inputs();
         let mut dx = std::mem::take(&mut self.dx);
         let aux = rhs(
             m,
@@ -342,11 +352,7 @@ pub fn step_begin(m: &Model, d: &mut Data) {
 
 /// Second half of a step: integrate the plant from t to t + dt.
 pub fn step_end(m: &Model, d: &mut Data) -> Result<()> {
-    let inp = PlantInputs {
-        luff_cmd: d.applied.luff,
-        drum_speed: d.drum_speed,
-        slew_speed: d.slew_speed,
-    };
+    let inp = d.plant_inputs();
     if inp != d.last_inputs {
         d.solver.inputs_changed = true;
         d.last_inputs = inp;

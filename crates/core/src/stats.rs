@@ -71,8 +71,6 @@ pub struct RunStats {
     pub n_err: u64,
     /// Σ|ε|² [m²].
     pub err_sq: f64,
-    /// max |ε| [m].
-    pub err_max: f64,
     /// Σ ε_w,z² and Σ ε_w,x² [m²].
     pub err_w_sq: [f64; 2],
     /// Luffing angle range [rad].
@@ -118,7 +116,6 @@ impl RunStats {
             tracks: [Track::default(); 9],
             n_err: 0,
             err_sq: 0.0,
-            err_max: 0.0,
             err_w_sq: [0.0; 2],
             luff: [f64::INFINITY, f64::NEG_INFINITY],
             stroke: [f64::INFINITY, f64::NEG_INFINITY],
@@ -139,15 +136,12 @@ impl RunStats {
             let e = o.tip_error_norm();
             self.n_err += 1;
             self.err_sq += e * e;
-            self.err_max = self.err_max.max(e);
             self.err_w_sq[0] += o.tip_error_w[2] * o.tip_error_w[2];
             self.err_w_sq[1] += o.tip_error_w[0] * o.tip_error_w[0];
+            self.tracks[0].add(e);
         }
         let th = d.x[sx::THETA];
         let s = d.x[sx::S];
-        if d.plc.ref_point.is_some() {
-            self.tracks[0].add(o.tip_error_norm());
-        }
         let now = [
             th,
             d.x[sx::THETA_D],
@@ -195,6 +189,11 @@ impl RunStats {
             self.at_limit[1] += self.dt_sample;
         }
         self.t_end = o.time;
+    }
+
+    /// Largest tip error norm [m] (0 before the reference lock).
+    pub fn err_max(&self) -> f64 {
+        self.tracks[0].max
     }
 
     /// RMS of the tip error norm [m].

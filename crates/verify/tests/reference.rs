@@ -106,11 +106,7 @@ fn reference() -> Vec<f64> {
     for k in 0..steps {
         d.x.copy_from_slice(&solver.state().y.clone_as_vec());
         gw_core::step_begin(&m, &mut d);
-        let now = PlantInputs {
-            luff_cmd: d.applied.luff,
-            drum_speed: d.drum_speed,
-            slew_speed: d.slew_speed,
-        };
+        let now = d.plant_inputs();
         if now != last {
             inputs.set(now);
             let _ = solver.state_mut(); // inputs jumped: restart the multistep history
