@@ -4,7 +4,6 @@
 //! bit-identical to the uninterrupted run.
 
 use crate::control::{PlcState, SetPoints};
-use crate::hydraulics::HydScratch;
 use crate::mechanics::MechWork;
 use crate::model::Model;
 use crate::solver::SolverState;
@@ -18,15 +17,15 @@ pub struct Audit {
     pub primed: bool,
     /// Last (pump, accumulator, losses, work, tank outflow) rates.
     pub last: [f64; 5],
-    /// Energy delivered by the pump [J].
+    /// Energy delivered by the pumps of every circuit [J].
     pub pump: f64,
-    /// Energy delivered by the accumulators [J].
+    /// Energy delivered by the accumulators of every circuit [J].
     pub accumulator: f64,
-    /// Energy dissipated in restrictions [J].
+    /// Energy dissipated in restrictions of every circuit [J].
     pub losses: f64,
-    /// Work done on the cylinder pistons [J].
+    /// Work done on the actuators (pistons, motor shafts) [J].
     pub work: f64,
-    /// Mass drawn from the tank [kg].
+    /// Mass drawn from the tanks [kg].
     pub tank_mass: f64,
 }
 
@@ -82,6 +81,12 @@ pub struct Data {
     pub slew_delay: DelayLine,
     /// Slewing speed now [rad/s].
     pub slew_speed: f64,
+    /// Winch brake anchor [m] (`None` = released); hydraulic telescoping drive only.
+    pub tls_brake: Option<f64>,
+    /// Slewing brake anchor [rad] (`None` = released); hydraulic slewing drive only.
+    pub slew_brake: Option<f64>,
+    /// Time the telescoping and slewing set points have been zero [s] (brake apply delay).
+    pub zero_time: [f64; 2],
     /// Plant inputs of the last step (to detect jumps for the integrator).
     pub last_inputs: crate::sim::PlantInputs,
     /// Drum encoder calibration: reading = payout + offset [m].
@@ -98,7 +103,7 @@ pub struct Data {
     pub mass0: f64,
     /// Stored elastic fluid energy at t = 0 [J].
     pub stored0: f64,
-    pub(crate) hyd: HydScratch,
+    pub(crate) hyd: crate::sim::PlantScratch,
     pub(crate) mech: MechWork,
     pub(crate) dx: Vec<f64>,
 }

@@ -24,8 +24,11 @@ pub mod sx {
     pub const PSI: usize = 5;
     /// Slew rate ψ̇ [rad/s].
     pub const PSI_D: usize = 6;
+    /// Winch drum payout rate u̇ [m/s] (a state with the hydraulic telescoping drive; with the
+    /// velocity drive it stays 0 and u̇ is the delayed set point).
+    pub const U_D: usize = 7;
     /// Number of mechanical states.
-    pub const N: usize = 7;
+    pub const N: usize = 8;
 }
 
 /// Whether the base really moves.
@@ -63,6 +66,73 @@ pub struct VelocityDrive {
     /// Time constant of the speed response after the delay [s] (used by the slewing drive;
     /// the telescoping drum follows its delayed set point exactly).
     pub time_constant: f64,
+}
+
+/// A spring-applied holding brake on a drive's output (the winch's parking brake, the slewing
+/// gears' brakes): when applied it anchors the output where it was and holds it with a stiff
+/// spring-damper whose force saturates smoothly at the holding force,
+/// `F = −F_h·tanh((k·(x − x_anchor) + c·ẋ)/F_h)` (no creep below the holding force).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Brake {
+    /// Holding force or torque at the drive output [N or N·m].
+    pub holding: f64,
+    /// Stiffness of the applied brake at the output [N/m or N·m/rad].
+    pub stiffness: f64,
+    /// Damping of the applied brake at the output [N·s/m or N·m·s/rad].
+    pub damping: f64,
+    /// Time the set point must stay zero before the brake applies [s].
+    pub apply_delay: f64,
+}
+
+impl Brake {
+    /// Brake force [N or N·m] at output position `x` and rate `v`, anchored at `anchor`.
+    #[inline]
+    pub fn force(&self, x: f64, v: f64, anchor: f64) -> f64 {
+        -self.holding * ((self.stiffness * (x - anchor) + self.damping * v) / self.holding).tanh()
+    }
+}
+
+/// Roles of the nodes and elements of a drive circuit (for the log and the start state).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct DriveRoles {
+    /// Pump outlet / supply node.
+    pub supply: usize,
+    /// Motor port A node (pressurised for positive motion: extend, slew counter-clockwise).
+    pub port_a: usize,
+    /// Motor port B node.
+    pub port_b: usize,
+    /// Pump element.
+    pub pump: usize,
+    /// Accumulator element on the supply, if any.
+    pub accumulator: Option<usize>,
+    /// Proportional valve element.
+    pub valve: usize,
+    /// Motor element.
+    pub motor: usize,
+}
+
+/// A hydraulic drive: its own circuit (pump, valve, motor, reliefs), a gear train to the driven
+/// coordinate, friction and a holding brake (`docs/model.md` §Telescoping and slewing drives).
+/// For the telescoping winch the driven coordinate is the drum payout u [m]; for slewing, the
+/// slew angle ψ [rad].
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct HydraulicDrive {
+    /// The drive's circuit.
+    pub circuit: Circuit,
+    /// Roles in it.
+    pub roles: DriveRoles,
+    /// Motor shaft angle per unit of the driven coordinate [rad/m or rad/rad]
+    /// (telescoping: gear ratio / drum radius; slewing: gearbox ratio × ring/pinion ratio).
+    pub ratio: f64,
+    /// Drive-train efficiency from motor shaft to output (gear mesh, bearings) [-]; its loss is a
+    /// Coulomb-like friction proportional to the transmitted load (see `friction`).
+    pub efficiency: f64,
+    /// Inertia of motors, gears and drum reflected to the driven coordinate [kg or kg·m²].
+    pub inertia: f64,
+    /// Friction at the output besides the efficiency (slew bearing, drum bearings) [N or N·m].
+    pub friction: crate::mechanics::Friction,
+    /// Holding brake.
+    pub brake: Brake,
 }
 
 /// Start configuration.
@@ -127,10 +197,14 @@ pub struct Model {
     pub luffing: Circuit,
     /// Roles in the luffing circuit.
     pub roles: Roles,
-    /// Telescoping drive.
+    /// Telescoping drive: nominal speed and the simple velocity-source option.
     pub tls_drive: VelocityDrive,
-    /// Slewing drive.
+    /// Slewing drive: nominal speed and the simple velocity-source option.
     pub slew_drive: VelocityDrive,
+    /// Hydraulic telescoping drive; `None` = the ideal velocity source `tls_drive`.
+    pub tls_hyd: Option<HydraulicDrive>,
+    /// Hydraulic slewing drive; `None` = the kinematic velocity source `slew_drive`.
+    pub slew_hyd: Option<HydraulicDrive>,
     /// PLC.
     pub plc: PlcParams,
     /// Vessel motion (offshore) or MRU signal (quayside).
@@ -161,6 +235,43 @@ fn positive(key: &str, v: f64) -> Result<()> {
     } else {
         Err(bad(key, format!("must be a positive number, got {v}")))
     }
+}
+
+fn check_circuit(c: &Circuit, key: &str) -> Result<()> {
+    let n_nodes = c.nodes.len();
+    for (i, e) in c.elements.iter().enumerate() {
+        let ok = match e {
+            Element::Orifice(o) => o.a < n_nodes && o.b < n_nodes,
+            Element::Check(v) | Element::Relief(v) => v.a < n_nodes && v.b < n_nodes,
+            Element::Compensator(c) => {
+                [c.a, c.b, c.x, c.y].iter().all(|&k| k < n_nodes)
+                    && c.y2.is_none_or(|k| k < n_nodes)
+            }
+            Element::Valve(v) => v
+                .edges
+                .iter()
+                .all(|(_, e)| e.from < n_nodes && e.to < n_nodes),
+            Element::Pump(p) => p.out < n_nodes && p.suction < n_nodes,
+            Element::Accumulator(a) => a.node < n_nodes,
+            Element::Cylinder(c) => c.a < n_nodes && c.b < n_nodes,
+            Element::Motor(c) => c.a < n_nodes && c.b < n_nodes,
+        };
+        if !ok {
+            return Err(bad(
+                &format!("{key}.elements[{i}]"),
+                "refers to a node that does not exist",
+            ));
+        }
+    }
+    for (i, n) in c.nodes.iter().enumerate() {
+        if n.fixed_pressure.is_none() && (n.volume.is_nan() || n.volume <= 0.0) {
+            return Err(bad(
+                &format!("{key}.nodes[{i}].volume"),
+                "every state node needs a positive volume",
+            ));
+        }
+    }
+    Ok(())
 }
 
 impl Model {
@@ -202,36 +313,25 @@ impl Model {
                 "puts the luffing cylinder beyond its stroke",
             ));
         }
-        let n_nodes = self.luffing.nodes.len();
-        for (i, e) in self.luffing.elements.iter().enumerate() {
-            let ok = match e {
-                Element::Orifice(o) => o.a < n_nodes && o.b < n_nodes,
-                Element::Check(v) | Element::Relief(v) => v.a < n_nodes && v.b < n_nodes,
-                Element::Compensator(c) => [c.a, c.b, c.x, c.y].iter().all(|&k| k < n_nodes),
-                Element::Valve(v) => v
-                    .edges
-                    .iter()
-                    .all(|(_, e)| e.from < n_nodes && e.to < n_nodes),
-                Element::Pump(p) => p.out < n_nodes && p.suction < n_nodes,
-                Element::Accumulator(a) => a.node < n_nodes,
-                Element::Cylinder(c) => c.a < n_nodes && c.b < n_nodes,
-            };
-            if !ok {
-                return Err(bad(
-                    &format!("hydraulics.elements[{i}]"),
-                    "refers to a node that does not exist",
-                ));
+        check_circuit(&self.luffing, "hydraulics.luffing")?;
+        for (drive, key) in [(&self.tls_hyd, "telescoping"), (&self.slew_hyd, "slewing")] {
+            if let Some(dr) = drive {
+                check_circuit(&dr.circuit, &format!("hydraulics.{key}"))?;
+                positive(&format!("drives.{key}.ratio"), dr.ratio)?;
+                positive(&format!("drives.{key}.inertia"), dr.inertia)?;
+                positive(&format!("drives.{key}.brake.holding"), dr.brake.holding)?;
+                if !(dr.efficiency > 0.0 && dr.efficiency <= 1.0) {
+                    return Err(bad(&format!("drives.{key}.efficiency"), "must lie in (0, 1]"));
+                }
             }
         }
-        for (i, n) in self.luffing.nodes.iter().enumerate() {
-            if n.fixed_pressure.is_none() && (n.volume.is_nan() || n.volume <= 0.0) {
-                return Err(bad(
-                    &format!("hydraulics.nodes[{i}].volume"),
-                    "every state node needs a positive volume",
-                ));
-            }
+        let mut n = self.luffing.layout(crate::model::sx::N);
+        if let Some(dr) = self.tls_hyd.as_mut() {
+            n = dr.circuit.layout(n);
         }
-        let n = self.luffing.layout(crate::model::sx::N);
+        if let Some(dr) = self.slew_hyd.as_mut() {
+            n = dr.circuit.layout(n);
+        }
         self.n_states = n;
         let mut atol = vec![0.0; n];
         // Newton tolerances: ~1e-8 rad (0.2 µm at the tip), 100 Pa; see docs/integration.md
@@ -242,19 +342,22 @@ impl Model {
         atol[sx::U] = 1e-8;
         atol[sx::PSI] = 1e-8;
         atol[sx::PSI_D] = 1e-7;
-        for k in self.luffing.node_state.iter().flatten() {
-            atol[*k] = 100.0;
-        }
-        for (ei, e) in self.luffing.elements.iter().enumerate() {
-            let k = self.luffing.elem_state[ei];
-            match e {
-                Element::Valve(_) => {
-                    atol[k] = 1e-6;
-                    atol[k + 1] = 1e-4;
+        atol[sx::U_D] = 1e-7;
+        for c in self.circuits() {
+            for k in c.node_state.iter().flatten() {
+                atol[*k] = 100.0;
+            }
+            for (ei, e) in c.elements.iter().enumerate() {
+                let k = c.elem_state[ei];
+                match e {
+                    Element::Valve(_) => {
+                        atol[k] = 1e-6;
+                        atol[k + 1] = 1e-4;
+                    }
+                    Element::Pump(_) => atol[k] = 1e-6,
+                    Element::Accumulator(a) => atol[k] = 1e-8 * a.volume.max(1e-3),
+                    _ => {}
                 }
-                Element::Pump(_) => atol[k] = 1e-6,
-                Element::Accumulator(a) => atol[k] = 1e-8 * a.volume.max(1e-3),
-                _ => {}
             }
         }
         self.atol = atol;
@@ -271,22 +374,32 @@ impl Model {
             "drum payout",
             "slew angle",
             "slew rate",
+            "drum payout rate",
         ];
         if i < sx::N {
             return MECH[i].into();
         }
-        for (ni, k) in self.luffing.node_state.iter().enumerate() {
-            if *k == Some(i) {
-                return format!("pressure of node {}", self.luffing.nodes[ni].name);
+        for c in self.circuits() {
+            for (ni, k) in c.node_state.iter().enumerate() {
+                if *k == Some(i) {
+                    return format!("pressure of node {} ({} circuit)", c.nodes[ni].name, c.name);
+                }
             }
-        }
-        for (ei, e) in self.luffing.elements.iter().enumerate() {
-            let k = self.luffing.elem_state[ei];
-            if i >= k && i < k + e.n_states() {
-                return format!("state {} of {}", i - k, e.name());
+            for (ei, e) in c.elements.iter().enumerate() {
+                let k = c.elem_state[ei];
+                if i >= k && i < k + e.n_states() {
+                    return format!("state {} of {} ({} circuit)", i - k, e.name(), c.name);
+                }
             }
         }
         format!("state {i}")
+    }
+
+    /// Every hydraulic circuit: luffing, then the hydraulic telescoping and slewing drives.
+    pub fn circuits(&self) -> impl Iterator<Item = &Circuit> {
+        std::iter::once(&self.luffing)
+            .chain(self.tls_hyd.as_ref().map(|d| &d.circuit))
+            .chain(self.slew_hyd.as_ref().map(|d| &d.circuit))
     }
 
     /// PLC scan period [s].

@@ -80,15 +80,33 @@ pub struct Outputs {
     pub p_pump: f64,
     /// Accumulator hydraulic power (positive discharging) [W].
     pub p_accu: f64,
-    /// Telescoping drum power [W].
+    /// Power the telescoping drive draws [W]: its circuit's pump + accumulator power with the
+    /// hydraulic drive; |drum power| with the ideal velocity drive.
     pub p_tls: f64,
-    /// Slewing power [W].
+    /// Power the slewing drive draws [W]: its circuit's pump + accumulator power with the
+    /// hydraulic drive; |Kane slew torque × rate| with the kinematic drive.
     pub p_slew: f64,
+    /// Mechanical power the telescoping drive delivers at the drum, F_u·u̇ [W].
+    pub p_tls_mech: f64,
+    /// Mechanical power the slewing drive delivers at the slew joint, Q_ψ·ψ̇ [W].
+    pub p_slew_mech: f64,
+    /// Telescoping drive pressures: pump (supply), outward (port A), inward (port B) [Pa]
+    /// (0 with the velocity drive).
+    pub tls_press: [f64; 3],
+    /// Slewing drive pressures: pump (supply), counter-clockwise (port A), clockwise (port B)
+    /// [Pa] (0 with the kinematic drive).
+    pub slew_press: [f64; 3],
+    /// Pump power of every circuit [W] (energy audit).
+    pub p_pumps: f64,
+    /// Accumulator power of every circuit [W] (energy audit).
+    pub p_accs: f64,
+    /// Power delivered to all actuators by the fluid, Σ F·v + T·ω [W] (energy audit).
+    pub p_work: f64,
     /// Mechanical power into the luffing cylinder F·v [W].
     pub p_cyl: f64,
-    /// Dissipated power in the luffing circuit [W].
+    /// Dissipated power in all circuits [W].
     pub p_loss: f64,
-    /// Tank outflow mass rate [kg/s].
+    /// Tank outflow mass rate of all circuits [kg/s].
     pub tank_outflow: f64,
     /// Fluid mass in the circuit [kg].
     pub fluid_mass: f64,
@@ -97,9 +115,9 @@ pub struct Outputs {
 }
 
 impl Outputs {
-    /// Total hydraulic + drive power [W]: pump + accumulators + |telescoping| + |slewing|.
+    /// Total power [W]: luffing pump + accumulators + telescoping + slewing drives.
     pub fn p_total(&self) -> f64 {
-        self.p_pump + self.p_accu + self.p_tls.abs() + self.p_slew.abs()
+        self.p_pump + self.p_accu + self.p_tls + self.p_slew
     }
 
     /// Norm of the tip error [m].
@@ -111,8 +129,23 @@ impl Outputs {
 /// Computes the derived quantities at the current state (one audited evaluation).
 pub fn outputs(m: &Model, d: &mut Data) -> Outputs {
     let aux = d.eval_aux(m, true);
-    let p_slew = slewing_power(m, d);
-    let h = &d.hyd;
+    let x = &d.x;
+    let (p_slew, p_slew_mech) = match &m.slew_hyd {
+        Some(_) => (0.0, aux.slew_torque * x[sx::PSI_D]),
+        None => {
+            let p = slewing_power(m, d);
+            (p.abs(), p)
+        }
+    };
+    let x = &d.x;
+    let (p_tls, p_tls_mech) = match &m.tls_hyd {
+        Some(_) => (0.0, aux.tls_force * x[sx::U_D]),
+        None => {
+            let p = (aux.ropes.1 - aux.ropes.0) * d.drum_speed;
+            (p.abs(), p)
+        }
+    };
+    let h = &d.hyd.luffing;
     let c = &m.luffing;
     let x = &d.x;
     let pose = m.excitation.eval(d.time);
@@ -146,17 +179,49 @@ pub fn outputs(m: &Model, d: &mut Data) -> Outputs {
         cyl_vel: aux.cyl_vel,
         cyl_force: aux.cyl_force,
         ropes: aux.ropes,
-        tank_outflow: h.tank_outflow,
         p_cyl: h.work_power,
-        p_tls: (aux.ropes.1 - aux.ropes.0) * d.drum_speed,
+        p_tls,
         p_slew,
-        fluid_mass: c.fluid_mass(x, h),
-        stored_energy: c.stored_energy(h),
+        p_tls_mech,
+        p_slew_mech,
+        fluid_mass: d.fluid_mass(m),
+        stored_energy: d.stored_energy(m),
         ..Default::default()
     };
+    for (ci, (cc, hh)) in d.circuit_results(m).enumerate() {
+        o.tank_outflow += hh.tank_outflow;
+        o.p_work += hh.work_power;
+        let mut src = 0.0;
+        for (f, e) in hh.elem.iter().zip(&cc.elements) {
+            o.p_loss += f.loss;
+            src += f.source;
+            match e {
+                Element::Pump(_) => o.p_pumps += f.source,
+                Element::Accumulator(_) => o.p_accs += f.source,
+                _ => {}
+            }
+        }
+        if ci == 0 {
+            continue;
+        }
+        // drive circuits: pump + accumulator power drawn, and the App. B pressures
+        let tls = ci == 1 && m.tls_hyd.is_some();
+        let dr = if tls { m.tls_hyd.as_ref() } else { m.slew_hyd.as_ref() };
+        if let Some(dr) = dr {
+            let r = &dr.roles;
+            let press = [hh.p[r.supply], hh.p[r.port_a], hh.p[r.port_b]];
+            debug_assert!(std::ptr::eq(cc, &dr.circuit));
+            if tls {
+                o.p_tls = src;
+                o.tls_press = press;
+            } else {
+                o.p_slew = src;
+                o.slew_press = press;
+            }
+        }
+    }
     for (ei, e) in c.elements.iter().enumerate() {
         let f = &h.elem[ei];
-        o.p_loss += f.loss;
         let k = c.elem_state[ei];
         match e {
             Element::Pump(_) if ei == m.roles.pump => {
@@ -201,7 +266,7 @@ fn slewing_power(m: &Model, d: &mut Data) -> f64 {
 
 /// Updates the energy/mass audit with the outputs of the current instant (trapezoid rule).
 pub fn audit(d: &mut Data, o: &Outputs) {
-    let now = [o.p_pump, o.p_accu, o.p_loss, o.p_cyl, o.tank_outflow];
+    let now = [o.p_pumps, o.p_accs, o.p_loss, o.p_work, o.tank_outflow];
     let a = &mut d.audit;
     if a.primed {
         let dt = o.time - a.t;
@@ -662,7 +727,7 @@ pub fn visit(
         "luffing total set point (saturated)",
         log.total.luff,
     );
-    let hp = &d.hyd.p;
+    let hp = &d.hydraulics().p;
     s(
         "LF pump press",
         "lf_pump_press",
@@ -708,6 +773,16 @@ pub fn visit(
         "right cylinder rod side (= left: lumped)",
         hp[m.roles.rod],
     );
+    for (name, key, desc, v) in [
+        ("TLS pump press", "tls_pump_press", "telescoping pump outlet pressure (0 with the velocity drive)", o.tls_press[0]),
+        ("TLS out press", "tls_out_press", "telescoping motor port driving outward (extend)", o.tls_press[1]),
+        ("TLS in press", "tls_in_press", "telescoping motor port driving inward (retract)", o.tls_press[2]),
+        ("SL pump press", "sl_pump_press", "slewing pump outlet pressure (0 with the kinematic drive)", o.slew_press[0]),
+        ("SL CCW press", "sl_ccw_press", "slewing motor port driving counter-clockwise (+ψ)", o.slew_press[1]),
+        ("SL CW press", "sl_cw_press", "slewing motor port driving clockwise (−ψ)", o.slew_press[2]),
+    ] {
+        s(name, key, "Pa", "bar", BAR, desc, v);
+    }
     s(
         "Oil temp",
         "oil_temp",
@@ -850,7 +925,7 @@ pub fn visit(
         "rad/s",
         "deg/s",
         DEG,
-        "slewing rate (kinematic slewing drive)",
+        "slewing rate",
         x[sx::PSI_D],
     );
     s(
@@ -860,7 +935,7 @@ pub fn visit(
         "m/s",
         1.0,
         "winch drum payout speed",
-        d.drum_speed,
+        if m.tls_hyd.is_some() { x[sx::U_D] } else { d.drum_speed },
     );
     s(
         "Luff cyl stroke",
@@ -1045,7 +1120,7 @@ pub fn visit(
         "W",
         "kW",
         KW,
-        "telescoping winch power",
+        "power the telescoping drive draws (hydraulic: its pump + accumulator)",
         o.p_tls,
     );
     s(
@@ -1054,8 +1129,44 @@ pub fn visit(
         "W",
         "kW",
         KW,
-        "slewing power",
+        "power the slewing drive draws (hydraulic: its pump + accumulator)",
         o.p_slew,
+    );
+    s(
+        "Power telescoping mech",
+        "power_tls_mech",
+        "W",
+        "kW",
+        KW,
+        "mechanical power the telescoping drive delivers at the drum",
+        o.p_tls_mech,
+    );
+    s(
+        "Power slewing mech",
+        "power_slew_mech",
+        "W",
+        "kW",
+        KW,
+        "mechanical power the slewing drive delivers at the slew joint",
+        o.p_slew_mech,
+    );
+    s(
+        "TLS brake",
+        "tls_brake",
+        "-",
+        "-",
+        1.0,
+        "winch brake applied (1) or released (0)",
+        b(d.tls_brake.is_some()),
+    );
+    s(
+        "SL brake",
+        "sl_brake",
+        "-",
+        "-",
+        1.0,
+        "slewing brakes applied (1) or released (0)",
+        b(d.slew_brake.is_some()),
     );
     s(
         "Power total",
@@ -1063,7 +1174,7 @@ pub fn visit(
         "W",
         "kW",
         KW,
-        "pump + accumulator + |telescoping| + |slewing|",
+        "luffing pump + accumulator + telescoping + slewing drives",
         o.p_total(),
     );
     s(
@@ -1081,7 +1192,7 @@ pub fn visit(
         "W",
         "kW",
         KW,
-        "power dissipated in the luffing circuit's restrictions",
+        "power dissipated in the restrictions of all circuits",
         o.p_loss,
     );
 }

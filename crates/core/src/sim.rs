@@ -16,7 +16,7 @@ use crate::data::{Audit, Data};
 use crate::error::{Error, Result};
 use crate::hydraulics::{Element, HydInputs, HydScratch, NodeInit};
 use crate::mechanics::{BaseMotion, MechWork};
-use crate::model::{sx, Mode, Model};
+use crate::model::{sx, HydraulicDrive, Mode, Model};
 use crate::solver::{self, SolverState};
 use nalgebra::Vector3;
 
@@ -25,10 +25,59 @@ use nalgebra::Vector3;
 pub struct PlantInputs {
     /// Luffing valve command [-].
     pub luff_cmd: f64,
-    /// Drum payout speed [m/s].
+    /// Drum payout speed [m/s] (velocity telescoping drive).
     pub drum_speed: f64,
     /// Slewing speed [rad/s] (kinematic slewing drive).
     pub slew_speed: f64,
+    /// Telescoping valve command [-] (hydraulic telescoping drive).
+    pub tls_cmd: f64,
+    /// Slewing valve command [-] (hydraulic slewing drive).
+    pub slew_cmd: f64,
+    /// Winch brake anchor (drum payout where it applied) [m]; `None` = released.
+    pub tls_brake: Option<f64>,
+    /// Slewing brake anchor [rad]; `None` = released.
+    pub slew_brake: Option<f64>,
+}
+
+/// Work space of the plant's right-hand side: one hydraulic scratch per circuit.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct PlantScratch {
+    /// Luffing circuit.
+    pub luffing: HydScratch,
+    /// Telescoping drive circuit (empty with the velocity drive).
+    pub tls: HydScratch,
+    /// Slewing drive circuit (empty with the kinematic drive).
+    pub slew: HydScratch,
+}
+
+impl Model {
+    /// A plant scratch sized for this model's circuits.
+    pub fn scratch(&self) -> PlantScratch {
+        PlantScratch {
+            luffing: self.luffing.scratch(),
+            tls: self
+                .tls_hyd
+                .as_ref()
+                .map(|d| d.circuit.scratch())
+                .unwrap_or_default(),
+            slew: self
+                .slew_hyd
+                .as_ref()
+                .map(|d| d.circuit.scratch())
+                .unwrap_or_default(),
+        }
+    }
+}
+
+/// Generalized force of a hydraulic drive on its output coordinate at rate `v` [N or N·m]:
+/// motor torque through the gear ratio, less the drive-train loss `(1 − η)·|F|` as a smoothed
+/// Coulomb friction, the output friction, and the brake when applied.
+#[inline]
+fn drive_force(dr: &HydraulicDrive, h: &HydScratch, x: f64, v: f64, brake: Option<f64>) -> f64 {
+    let f_motor = dr.ratio * dr.circuit.motor_torque(h, dr.roles.motor);
+    let mesh = -(1.0 - dr.efficiency) * f_motor.abs() * (v / dr.friction.v_smooth).tanh();
+    let f_brake = brake.map_or(0.0, |a| dr.brake.force(x, v, a));
+    f_motor + mesh + dr.friction.force(v) + f_brake
 }
 
 /// Intermediate results of a right-hand-side evaluation that outputs reuse.
@@ -44,6 +93,10 @@ pub struct PlantAux {
     pub cyl_other: f64,
     /// Front and rear rope tensions [N].
     pub ropes: (f64, f64),
+    /// Generalized force of the hydraulic telescoping drive on the drum payout [N].
+    pub tls_force: f64,
+    /// Torque of the hydraulic slewing drive on the slew joint [N·m].
+    pub slew_torque: f64,
 }
 
 /// The base motion the gangway feels at time `t` [s]: still on the quayside, the excitation's
@@ -67,7 +120,7 @@ pub fn rhs(
     t: f64,
     x: &[f64],
     dx: &mut [f64],
-    hyd: &mut HydScratch,
+    hyd: &mut PlantScratch,
     mech: &mut MechWork,
     audit: bool,
 ) -> PlantAux {
@@ -84,7 +137,7 @@ pub fn rhs(
     let g = mp.geometry.at(th);
     let xc = g.k - mp.cyl_closed_length;
     let vc = g.arm * thd;
-    let cmds = [inp.luff_cmd];
+    let cmds = [inp.luff_cmd, inp.tls_cmd, inp.slew_cmd];
     m.luffing.eval(
         x,
         &HydInputs {
@@ -92,13 +145,55 @@ pub fn rhs(
             actuator_vel: &[vc],
             commands: &cmds,
         },
-        hyd,
+        &mut hyd.luffing,
         dx,
         audit,
     );
-    let f_hyd = m.luffing.cylinder_force(hyd, m.roles.cylinder);
+    let f_hyd = m.luffing.cylinder_force(&hyd.luffing, m.roles.cylinder);
     let f_other = mp.cyl_friction.force(vc) + mp.cyl_stop.force(xc, vc, 0.0, mp.cyl_stroke);
-    let (tf, tr) = mp.ropes.tensions(s, sd, u, inp.drum_speed);
+    // drum payout rate: a state with the hydraulic winch, the delayed set point otherwise
+    let ud = if m.tls_hyd.is_some() {
+        x[sx::U_D]
+    } else {
+        inp.drum_speed
+    };
+    let (tf, tr) = mp.ropes.tensions(s, sd, u, ud);
+    let mut tls_force = 0.0;
+    dx[sx::U] = ud;
+    dx[sx::U_D] = 0.0;
+    if let Some(dr) = &m.tls_hyd {
+        let w = dr.ratio * ud;
+        dr.circuit.eval(
+            x,
+            &HydInputs {
+                actuator_pos: &[0.0],
+                actuator_vel: &[w],
+                commands: &cmds,
+            },
+            &mut hyd.tls,
+            dx,
+            audit,
+        );
+        tls_force = drive_force(dr, &hyd.tls, u, ud, inp.tls_brake);
+        // drum: reflected inertia × ü = drive force − net rope pull (ropes.rs)
+        dx[sx::U_D] = (tls_force - (tr - tf)) / dr.inertia;
+    }
+    let mut slew_torque = 0.0;
+    if let Some(dr) = &m.slew_hyd {
+        let w = dr.ratio * psid;
+        dr.circuit.eval(
+            x,
+            &HydInputs {
+                actuator_pos: &[0.0],
+                actuator_vel: &[w],
+                commands: &cmds,
+            },
+            &mut hyd.slew,
+            dx,
+            audit,
+        );
+        slew_torque = drive_force(dr, &hyd.slew, psi, psid, inp.slew_brake);
+    }
     let q_s = tr - tf + mp.tls_friction.force(sd) + mp.tls_stop.force(s, sd, 0.0, mp.stroke_max);
     let q_th = (f_hyd + f_other) * g.arm;
     // every Newton iteration and Jacobian column of a step evaluates the base at the same t
@@ -110,29 +205,68 @@ pub fn rhs(
             b
         }
     };
+    let slew_dyn = m.slew_hyd.as_ref();
     let qdd = mp.accelerations(
         [psi, th, s],
         [psid, thd, sd],
         &base,
-        [m.active[0], m.active[1], m.active[2]],
-        [0.0, q_th, q_s],
+        [m.active[0] && slew_dyn.is_some(), m.active[1], m.active[2]],
+        [slew_torque, q_th, q_s],
+        [slew_dyn.map_or(0.0, |d| d.inertia), 0.0, 0.0],
         mech,
     );
     dx[sx::THETA] = thd;
     dx[sx::THETA_D] = qdd[1];
     dx[sx::S] = sd;
     dx[sx::S_D] = qdd[2];
-    dx[sx::U] = inp.drum_speed;
-    // the slewing drive is a velocity source with a first-order lag (its hydraulics come with
-    // the 3-D issue); the torque it must deliver follows from Kane's slew row (signals.rs)
     dx[sx::PSI] = psid;
-    dx[sx::PSI_D] = (inp.slew_speed - psid) / m.slew_drive.time_constant;
+    dx[sx::PSI_D] = if slew_dyn.is_some() {
+        if m.active[0] {
+            qdd[0]
+        } else {
+            0.0
+        }
+    } else {
+        // kinematic slewing drive: a velocity source with a first-order lag; the torque it must
+        // deliver follows from Kane's slew row (signals.rs)
+        (inp.slew_speed - psid) / m.slew_drive.time_constant
+    };
     PlantAux {
         cyl_pos: xc,
         cyl_vel: vc,
         cyl_force: f_hyd,
         cyl_other: f_other,
         ropes: (tf, tr),
+        tls_force,
+        slew_torque,
+    }
+}
+
+/// Sets the initial node pressures and element states of a circuit; `p_load` [Pa] is the
+/// pressure `NodeInit::Load` stands for.
+fn init_circuit(circ: &crate::hydraulics::Circuit, x: &mut [f64], p_load: f64) {
+    for (i, node) in circ.nodes.iter().enumerate() {
+        if let Some(k) = circ.node_state[i] {
+            x[k] = match node.init {
+                NodeInit::Pressure(p) => p,
+                NodeInit::Load => p_load,
+                NodeInit::LoadPlus(dp) => p_load + dp,
+            };
+        }
+    }
+    for (ei, e) in circ.elements.iter().enumerate() {
+        let k = circ.elem_state[ei];
+        match e {
+            Element::Accumulator(a) => {
+                let p = circ.node_state[a.node].map(|j| x[j]).unwrap_or(0.0);
+                x[k] = a.fluid_volume_at(p);
+            }
+            Element::Pump(pu) => {
+                let p = circ.node_state[pu.out].map(|j| x[j]).unwrap_or(0.0);
+                x[k] = pu.regulator(p);
+            }
+            _ => {}
+        }
     }
 }
 
@@ -183,27 +317,25 @@ impl Data {
         };
         let p_load = (-f[1] / g.arm + p_rod * cyl.area_b) / cyl.area_a;
         let circ = &m.luffing;
-        for (i, node) in circ.nodes.iter().enumerate() {
-            if let Some(k) = circ.node_state[i] {
-                x[k] = match node.init {
-                    NodeInit::Pressure(p) => p,
-                    NodeInit::Load => p_load,
-                    NodeInit::LoadPlus(dp) => p_load + dp,
+        init_circuit(circ, &mut x, p_load);
+        // hydraulic drives: trapped port pressures that hold the static load (the brakes are
+        // applied at the start and carry nothing)
+        let (tf0, tr0) = mp.ropes.tensions(s0, 0.0, x[sx::U], 0.0);
+        for (dr, load) in [(&m.tls_hyd, tr0 - tf0), (&m.slew_hyd, -f[0])] {
+            if let Some(dr) = dr {
+                init_circuit(&dr.circuit, &mut x, 0.0);
+                let disp = match &dr.circuit.elements[dr.roles.motor] {
+                    Element::Motor(mo) => mo.displacement,
+                    _ => 0.0,
                 };
-            }
-        }
-        for (ei, e) in circ.elements.iter().enumerate() {
-            let k = circ.elem_state[ei];
-            match e {
-                Element::Accumulator(a) => {
-                    let p = circ.node_state[a.node].map(|j| x[j]).unwrap_or(0.0);
-                    x[k] = a.fluid_volume_at(p);
+                let dp = load / (dr.ratio * disp);
+                if let (Some(ka), Some(kb)) = (
+                    dr.circuit.node_state[dr.roles.port_a],
+                    dr.circuit.node_state[dr.roles.port_b],
+                ) {
+                    x[ka] += dp.max(0.0);
+                    x[kb] += (-dp).max(0.0);
                 }
-                Element::Pump(pu) => {
-                    let p = circ.node_state[pu.out].map(|j| x[j]).unwrap_or(0.0);
-                    x[k] = pu.regulator(p);
-                }
-                _ => {}
             }
         }
         let mut d = Data {
@@ -217,6 +349,9 @@ impl Data {
             drum_speed: 0.0,
             slew_delay: crate::data::DelayLine::new(m.slew_drive.delay_steps),
             slew_speed: 0.0,
+            tls_brake: m.tls_hyd.as_ref().map(|_| x[sx::U]),
+            slew_brake: m.slew_hyd.as_ref().map(|_| psi),
+            zero_time: [0.0; 2],
             last_inputs: PlantInputs::default(),
             tls_encoder_offset: s0 - x[sx::U],
             settling: true,
@@ -225,7 +360,7 @@ impl Data {
             mru_out: (m.excitation.eval(0.0), true),
             mass0: 0.0,
             stored0: 0.0,
-            hyd: circ.scratch(),
+            hyd: m.scratch(),
             mech,
             dx: vec![0.0; n],
             x,
@@ -239,22 +374,51 @@ impl Data {
         d.settling = false;
         d.solver.stats = Default::default();
         d.eval_aux(m, true);
-        d.mass0 = circ.fluid_mass(&d.x, &d.hyd);
-        d.stored0 = circ.stored_energy(&d.hyd);
+        d.mass0 = d.fluid_mass(m);
+        d.stored0 = d.stored_energy(m);
         Ok(d)
     }
 
-    /// The plant inputs held now: applied valve set point and the drives' delayed speeds.
+    /// The plant inputs held now: applied valve set points, the velocity drives' delayed
+    /// speeds and the brakes.
     pub fn plant_inputs(&self) -> PlantInputs {
         PlantInputs {
             luff_cmd: self.applied.luff,
             drum_speed: self.drum_speed,
             slew_speed: self.slew_speed,
+            tls_cmd: self.applied.tls,
+            slew_cmd: self.applied.slew,
+            tls_brake: self.tls_brake,
+            slew_brake: self.slew_brake,
         }
     }
 
+    /// Pairs of (circuit, its scratch from the last evaluation), luffing first.
+    pub fn circuit_results<'a>(
+        &'a self,
+        m: &'a Model,
+    ) -> impl Iterator<Item = (&'a crate::hydraulics::Circuit, &'a HydScratch)> {
+        std::iter::once((&m.luffing, &self.hyd.luffing))
+            .chain(m.tls_hyd.as_ref().map(|d| (&d.circuit, &self.hyd.tls)))
+            .chain(m.slew_hyd.as_ref().map(|d| (&d.circuit, &self.hyd.slew)))
+    }
+
+    /// Fluid mass in all circuits [kg] (after an evaluation at the current state).
+    pub fn fluid_mass(&self, m: &Model) -> f64 {
+        self.circuit_results(m)
+            .map(|(c, h)| c.fluid_mass(&self.x, h))
+            .sum()
+    }
+
+    /// Elastic energy of the compressed fluid in all circuits [J].
+    pub fn stored_energy(&self, m: &Model) -> f64 {
+        self.circuit_results(m)
+            .map(|(c, h)| c.stored_energy(h))
+            .sum()
+    }
+
     /// Evaluates the right-hand side at the current state into the scratch (for outputs).
-    pub(crate) fn eval_aux(&mut self, m: &Model, audit: bool) -> PlantAux {
+    pub fn eval_aux(&mut self, m: &Model, audit: bool) -> PlantAux {
         let inp = self.plant_inputs();
         let mut dx = std::mem::take(&mut self.dx);
         let aux = rhs(
@@ -276,8 +440,13 @@ impl Data {
         &self.dx
     }
 
-    /// Hydraulic results of the last evaluation.
+    /// Hydraulic results of the last evaluation (luffing circuit).
     pub fn hydraulics(&self) -> &HydScratch {
+        &self.hyd.luffing
+    }
+
+    /// Hydraulic results of the last evaluation, every circuit.
+    pub fn plant_scratch(&self) -> &PlantScratch {
         &self.hyd
     }
 
@@ -348,6 +517,27 @@ pub fn step_begin(m: &Model, d: &mut Data) {
     }
     d.drum_speed = d.tls_delay.push(d.applied.tls * m.tls_drive.max_speed);
     d.slew_speed = d.slew_delay.push(d.applied.slew * m.slew_drive.max_speed);
+    // holding brakes: released while the set point is non-zero, applied (anchored where the
+    // output is) once it has been zero for the brake's apply delay
+    let dt = m.opt.dt;
+    for (k, (dr, sp, pos, anchor)) in [
+        (&m.tls_hyd, d.applied.tls, d.x[sx::U], &mut d.tls_brake),
+        (&m.slew_hyd, d.applied.slew, d.x[sx::PSI], &mut d.slew_brake),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let Some(dr) = dr else { continue };
+        if sp != 0.0 {
+            d.zero_time[k] = 0.0;
+            *anchor = None;
+        } else {
+            d.zero_time[k] += dt;
+            if anchor.is_none() && d.zero_time[k] >= dr.brake.apply_delay - 1e-12 {
+                *anchor = Some(pos);
+            }
+        }
+    }
 }
 
 /// Second half of a step: integrate the plant from t to t + dt.

@@ -4,13 +4,13 @@ use crate::doc::{Doc, FileError};
 use crate::units::Dim;
 use gw_core::fluid::Fluid;
 use gw_core::hydraulics::{
-    Accumulator, Circuit, Compensator, Cylinder, Edge, EdgeKind, Element, Node, NodeInit,
+    Accumulator, Circuit, Compensator, Cylinder, Edge, EdgeKind, Element, Motor, Node, NodeInit,
     OrificeLaw, PressureValve, Pump, Valve43,
 };
 use gw_core::mechanics::{
     geometry::LuffGeometry, CylinderBodies, EndStop, Friction, MechParams, RigidBody, Ropes,
 };
-use gw_core::model::{Ambient, Roles};
+use gw_core::model::{Ambient, Brake, DriveRoles, HydraulicDrive, Roles};
 use gw_core::table::MonotoneTable;
 
 /// Controller settings a gangway is delivered with (a scenario may override them).
@@ -77,6 +77,10 @@ pub struct Gangway {
     pub slew_delay: f64,
     /// Slewing drive speed response time constant [s].
     pub slew_time_constant: f64,
+    /// Hydraulic telescoping drive (`None`: `drives.telescoping.model = "velocity"`).
+    pub tls_hyd: Option<HydraulicDrive>,
+    /// Hydraulic slewing drive (`None`: `drives.slewing.model = "velocity"`).
+    pub slew_hyd: Option<HydraulicDrive>,
     /// Controller defaults.
     pub controller: ControllerDefaults,
     /// Ambient values.
@@ -258,13 +262,36 @@ pub fn gangway(d: &Doc) -> Result<Gangway, FileError> {
         slew_max_speed: d.pos("drives.slewing.max_speed", Dim::AngularSpeed)?,
         slew_delay: d.nonneg("drives.slewing.delay", Dim::Time)?,
         slew_time_constant: d.pos("drives.slewing.time_constant", Dim::Time)?,
+        tls_hyd: hydraulic_drive(d, "telescoping", CircuitKind::Telescoping)?,
+        slew_hyd: hydraulic_drive(d, "slewing", CircuitKind::Slewing)?,
         controller,
         ambient,
     })
 }
 
-/// Reads a hydraulic circuit at `k` (nodes, elements) and finds its roles.
-pub fn circuit(d: &Doc, k: &str) -> Result<(Circuit, Roles), FileError> {
+/// Which function a circuit serves: its valve's command and the actuator it drives.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum CircuitKind {
+    /// Luffing cylinders.
+    Luffing,
+    /// Telescoping winch motor.
+    Telescoping,
+    /// Slewing gear motors.
+    Slewing,
+}
+
+impl CircuitKind {
+    fn command(self) -> (&'static str, usize) {
+        match self {
+            CircuitKind::Luffing => ("luffing", 0),
+            CircuitKind::Telescoping => ("telescoping", 1),
+            CircuitKind::Slewing => ("slewing", 2),
+        }
+    }
+}
+
+/// Reads the nodes and elements of the hydraulic circuit at `k`.
+fn netlist(d: &Doc, k: &str, kind: CircuitKind) -> Result<Circuit, FileError> {
     let fluid_name = d.str(&format!("{k}.fluid"))?;
     let fl = fluid(d, &fluid_name)?;
     let law = OrificeLaw {
@@ -338,7 +365,6 @@ pub fn circuit(d: &Doc, k: &str) -> Result<(Circuit, Roles), FileError> {
         Ok(law.area_for(qn, dpn, rho_ref))
     };
     let mut elements = Vec::new();
-    let mut cyl_count = 0;
     for i in 0..d.len(&format!("{k}.elements"))? {
         let ek = format!("{k}.elements[{i}]");
         let ty = d.str(&format!("{ek}.type"))?;
@@ -378,6 +404,11 @@ pub fn circuit(d: &Doc, k: &str) -> Result<(Circuit, Roles), FileError> {
                 b: node(&format!("{ek}.to"))?,
                 x: node(&format!("{ek}.control_x"))?,
                 y: node(&format!("{ek}.control_y"))?,
+                y2: if d.has(&format!("{ek}.control_y2")) {
+                    Some(node(&format!("{ek}.control_y2"))?)
+                } else {
+                    None
+                },
                 area_max: area(&ek, "nominal_flow", "nominal_pressure_drop")?,
                 area_leak: 1e-12,
                 p_set: d.pos(&format!("{ek}.setting"), Dim::Pressure)?,
@@ -399,7 +430,11 @@ pub fn circuit(d: &Doc, k: &str) -> Result<(Circuit, Roles), FileError> {
             }
             "valve43" => {
                 let mut edges = Vec::new();
-                for (kind, key, from, to) in [(EdgeKind::PA, "pa", "p", "a"), (EdgeKind::PB, "pb", "p", "b"), (EdgeKind::AT, "at", "a", "t"), (EdgeKind::BT, "bt", "b", "t")] {
+                // AT and BT may return to separate nodes (`ta`, `tb`, e.g. each through its own
+                // meter-out compensator); both default to `t`
+                let ta = if d.has(&format!("{ek}.ta")) { "ta" } else { "t" };
+                let tb = if d.has(&format!("{ek}.tb")) { "tb" } else { "t" };
+                for (kind, key, from, to) in [(EdgeKind::PA, "pa", "p", "a"), (EdgeKind::PB, "pb", "p", "b"), (EdgeKind::AT, "at", "a", ta), (EdgeKind::BT, "bt", "b", tb)] {
                     let edk = format!("{ek}.{key}");
                     if !d.has(&edk) {
                         continue;
@@ -416,13 +451,24 @@ pub fn circuit(d: &Doc, k: &str) -> Result<(Circuit, Roles), FileError> {
                     return Err(d.err(&ek, "a valve43 needs at least one of the edges pa, pb, at, bt"));
                 }
                 let cmd = d.str(&format!("{ek}.command"))?;
-                if cmd != "luffing" {
-                    return Err(d.err(&format!("{ek}.command"), format!("unknown command `{cmd}` (this circuit has: luffing)")));
+                let (want, command) = kind.command();
+                if cmd != want {
+                    return Err(d.err(&format!("{ek}.command"), format!("unknown command `{cmd}` (this circuit has: {want})")));
                 }
-                Element::Valve(Valve43 { name, edges, omega_n: d.pos(&format!("{ek}.natural_frequency"), Dim::Frequency)?, zeta: d.pos(&format!("{ek}.damping_ratio"), Dim::Dimensionless)?, command: 0 })
+                Element::Valve(Valve43 { name, edges, omega_n: d.pos(&format!("{ek}.natural_frequency"), Dim::Frequency)?, zeta: d.pos(&format!("{ek}.damping_ratio"), Dim::Dimensionless)?, command })
+            }
+            "motor" => {
+                let count = d.pos(&format!("{ek}.count"), Dim::Dimensionless)?;
+                Element::Motor(Motor {
+                    name,
+                    a: node(&format!("{ek}.a"))?,
+                    b: node(&format!("{ek}.b"))?,
+                    displacement: count * d.pos(&format!("{ek}.displacement"), Dim::Displacement)?,
+                    leakage: count * d.nonneg(&format!("{ek}.leakage"), Dim::Leakage)?,
+                    actuator: 0,
+                })
             }
             "cylinder" => {
-                cyl_count += 1;
                 let count = d.pos(&format!("{ek}.count"), Dim::Dimensionless)?;
                 let bore = d.pos(&format!("{ek}.bore"), Dim::Length)?;
                 let rod = d.pos(&format!("{ek}.rod"), Dim::Length)?;
@@ -444,7 +490,7 @@ pub fn circuit(d: &Doc, k: &str) -> Result<(Circuit, Roles), FileError> {
                     actuator: 0,
                 })
             }
-            other => return Err(d.err(&format!("{ek}.type"), format!("unknown element type `{other}` (pump, relief, check, compensator, accumulator, valve43, cylinder)"))),
+            other => return Err(d.err(&format!("{ek}.type"), format!("unknown element type `{other}` (pump, relief, check, compensator, accumulator, valve43, cylinder, motor)"))),
         };
         if elements.iter().any(|x: &Element| x.name() == e.name()) {
             return Err(d.err(
@@ -454,41 +500,6 @@ pub fn circuit(d: &Doc, k: &str) -> Result<(Circuit, Roles), FileError> {
         }
         elements.push(e);
     }
-    let find = |pred: &dyn Fn(&Element) -> bool, what: &str| -> Result<usize, FileError> {
-        elements.iter().position(pred).ok_or_else(|| {
-            d.err(
-                &format!("{k}.elements"),
-                format!("the luffing circuit needs a {what}"),
-            )
-        })
-    };
-    if cyl_count != 1 {
-        return Err(d.err(
-            &format!("{k}.elements"),
-            "the luffing circuit needs exactly one cylinder element",
-        ));
-    }
-    let cylinder = find(&|e| matches!(e, Element::Cylinder(_)), "cylinder")?;
-    let pump = find(&|e| matches!(e, Element::Pump(_)), "pump")?;
-    let accumulator = find(&|e| matches!(e, Element::Accumulator(_)), "accumulator")?;
-    let valve = find(&|e| matches!(e, Element::Valve(_)), "valve43")?;
-    let (cap, rod) = match &elements[cylinder] {
-        Element::Cylinder(c) => (c.a, c.b),
-        _ => unreachable!(),
-    };
-    let supply = match &elements[pump] {
-        Element::Pump(p) => p.out,
-        _ => unreachable!(),
-    };
-    let valve_p = match &elements[valve] {
-        Element::Valve(v) => v
-            .edges
-            .iter()
-            .find(|(k, _)| *k == EdgeKind::PA)
-            .map(|(_, e)| e.from)
-            .unwrap_or(supply),
-        _ => unreachable!(),
-    };
     if nodes.iter().filter(|n| n.fixed_pressure.is_some()).count() == 0 {
         return Err(d.err(
             &format!("{k}.nodes"),
@@ -505,6 +516,70 @@ pub fn circuit(d: &Doc, k: &str) -> Result<(Circuit, Roles), FileError> {
         elem_state: Vec::new(),
         n_states: 0,
     };
+    Ok(circ)
+}
+
+/// Finds the one element matching `pred` in circuit `k` (or says which is missing / doubled).
+fn one(
+    d: &Doc,
+    k: &str,
+    c: &Circuit,
+    what: &str,
+    pred: &dyn Fn(&Element) -> bool,
+) -> Result<usize, FileError> {
+    let found: Vec<usize> = (0..c.elements.len())
+        .filter(|&i| pred(&c.elements[i]))
+        .collect();
+    match found.as_slice() {
+        [i] => Ok(*i),
+        [] => Err(d.err(
+            &format!("{k}.elements"),
+            format!("the {} circuit needs a {what}", c.name),
+        )),
+        _ => Err(d.err(
+            &format!("{k}.elements"),
+            format!("the {} circuit needs exactly one {what}", c.name),
+        )),
+    }
+}
+
+fn pump_out(c: &Circuit, i: usize) -> usize {
+    match &c.elements[i] {
+        Element::Pump(p) => p.out,
+        _ => 0,
+    }
+}
+
+fn valve_inlet(c: &Circuit, i: usize, fallback: usize) -> usize {
+    match &c.elements[i] {
+        Element::Valve(v) => v
+            .edges
+            .iter()
+            .find(|(k, _)| matches!(k, EdgeKind::PA | EdgeKind::PB))
+            .map(|(_, e)| e.from)
+            .unwrap_or(fallback),
+        _ => fallback,
+    }
+}
+
+/// Reads the luffing circuit at `k` and finds its roles.
+pub fn circuit(d: &Doc, k: &str) -> Result<(Circuit, Roles), FileError> {
+    let circ = netlist(d, k, CircuitKind::Luffing)?;
+    let cylinder = one(d, k, &circ, "cylinder", &|e| matches!(e, Element::Cylinder(_)))?;
+    let pump = one(d, k, &circ, "pump", &|e| matches!(e, Element::Pump(_)))?;
+    let accumulator = one(d, k, &circ, "accumulator", &|e| {
+        matches!(e, Element::Accumulator(_))
+    })?;
+    let valve = one(d, k, &circ, "valve43", &|e| matches!(e, Element::Valve(_)))?;
+    if circ.elements.iter().any(|e| matches!(e, Element::Motor(_))) {
+        return Err(d.err(&format!("{k}.elements"), "the luffing circuit drives a cylinder, not a motor"));
+    }
+    let (cap, rod) = match &circ.elements[cylinder] {
+        Element::Cylinder(c) => (c.a, c.b),
+        _ => unreachable!(),
+    };
+    let supply = pump_out(&circ, pump);
+    let valve_p = valve_inlet(&circ, valve, supply);
     Ok((
         circ,
         Roles {
@@ -518,6 +593,91 @@ pub fn circuit(d: &Doc, k: &str) -> Result<(Circuit, Roles), FileError> {
             cylinder,
         },
     ))
+}
+
+/// Reads a motor drive circuit (telescoping or slewing) at `k` and finds its roles.
+pub fn drive_circuit(d: &Doc, k: &str, kind: CircuitKind) -> Result<(Circuit, DriveRoles), FileError> {
+    let circ = netlist(d, k, kind)?;
+    let motor = one(d, k, &circ, "motor", &|e| matches!(e, Element::Motor(_)))?;
+    let pump = one(d, k, &circ, "pump", &|e| matches!(e, Element::Pump(_)))?;
+    let valve = one(d, k, &circ, "valve43", &|e| matches!(e, Element::Valve(_)))?;
+    if circ.elements.iter().any(|e| matches!(e, Element::Cylinder(_))) {
+        return Err(d.err(&format!("{k}.elements"), format!("the {} circuit drives a motor, not a cylinder", circ.name)));
+    }
+    let accs: Vec<usize> = (0..circ.elements.len())
+        .filter(|&i| matches!(circ.elements[i], Element::Accumulator(_)))
+        .collect();
+    if accs.len() > 1 {
+        return Err(d.err(&format!("{k}.elements"), "at most one accumulator element (use its count)"));
+    }
+    let (port_a, port_b) = match &circ.elements[motor] {
+        Element::Motor(m) => (m.a, m.b),
+        _ => unreachable!(),
+    };
+    let supply = pump_out(&circ, pump);
+    Ok((
+        circ,
+        DriveRoles {
+            supply,
+            port_a,
+            port_b,
+            pump,
+            accumulator: accs.first().copied(),
+            valve,
+            motor,
+        },
+    ))
+}
+
+/// Reads the hydraulic drive `drives.<name>` with its circuit `hydraulics.<name>`, or `None`
+/// when `drives.<name>.model = "velocity"` (the ideal velocity source).
+fn hydraulic_drive(d: &Doc, name: &str, kind: CircuitKind) -> Result<Option<HydraulicDrive>, FileError> {
+    let k = format!("drives.{name}");
+    let model = d.str(&format!("{k}.model"))?;
+    match model.as_str() {
+        "velocity" => return Ok(None),
+        "hydraulic" => {}
+        other => {
+            return Err(d.err(
+                &format!("{k}.model"),
+                format!("expected \"hydraulic\" or \"velocity\", got \"{other}\""),
+            ))
+        }
+    }
+    let (circuit, roles) = drive_circuit(d, &format!("hydraulics.{name}"), kind)?;
+    let rot = kind == CircuitKind::Slewing;
+    // slewing: output = slew angle; telescoping: output = drum payout [m] through the drum radius
+    let (f_dim, c_dim, s_dim, k_dim, d_dim) = if rot {
+        (Dim::Torque, Dim::RotDamping, Dim::AngularSpeed, Dim::RotStiffness, Dim::RotDamping)
+    } else {
+        (Dim::Force, Dim::Damping, Dim::Speed, Dim::Stiffness, Dim::Damping)
+    };
+    let gear = d.pos(&format!("{k}.gear_ratio"), Dim::Dimensionless)?;
+    let (ratio, drum_j) = if rot {
+        (gear, 0.0)
+    } else {
+        let r = d.pos(&format!("{k}.drum_radius"), Dim::Length)?;
+        (gear / r, d.nonneg(&format!("{k}.drum_inertia"), Dim::Inertia)? / (r * r))
+    };
+    let j_motor = d.nonneg(&format!("{k}.motor_inertia"), Dim::Inertia)?;
+    Ok(Some(HydraulicDrive {
+        circuit,
+        roles,
+        ratio,
+        efficiency: d.pos(&format!("{k}.efficiency"), Dim::Dimensionless)?,
+        inertia: j_motor * ratio * ratio + drum_j,
+        friction: Friction {
+            coulomb: d.nonneg(&format!("{k}.friction_coulomb"), f_dim)?,
+            viscous: d.nonneg(&format!("{k}.friction_viscous"), c_dim)?,
+            v_smooth: d.pos(&format!("{k}.friction_smoothing"), s_dim)?,
+        },
+        brake: Brake {
+            holding: d.pos(&format!("{k}.brake_holding"), f_dim)?,
+            stiffness: d.pos(&format!("{k}.brake_stiffness"), k_dim)?,
+            damping: d.nonneg(&format!("{k}.brake_damping"), d_dim)?,
+            apply_delay: d.nonneg(&format!("{k}.brake_apply_delay"), Dim::Time)?,
+        },
+    }))
 }
 
 fn count_arr(d: &Doc, key: &str) -> usize {

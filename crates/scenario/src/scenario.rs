@@ -848,7 +848,10 @@ pub fn compile(sc: &Scenario, gw: &Gangway) -> Result<Model, Error> {
                 }));
             mech
         },
-        active: [false, true, true],
+        // the slew joint is dynamic with the hydraulic slewing drive, kinematic otherwise
+        active: [gw.slew_hyd.is_some(), true, true],
+        tls_hyd: gw.tls_hyd.clone(),
+        slew_hyd: gw.slew_hyd.clone(),
         luffing: gw.luffing.clone(),
         roles: gw.roles.clone(),
         slew_drive: VelocityDrive {

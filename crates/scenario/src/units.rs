@@ -52,6 +52,12 @@ pub enum Dim {
     Leakage,
     /// m/s²
     Acceleration,
+    /// Torque [N·m].
+    Torque,
+    /// Rotational stiffness [N·m/rad].
+    RotStiffness,
+    /// Rotational damping [N·m·s/rad].
+    RotDamping,
 }
 
 impl Dim {
@@ -83,6 +89,9 @@ impl Dim {
             Temperature => "K",
             Leakage => "m3/(s*Pa)",
             Acceleration => "m/s2",
+            Torque => "N*m",
+            RotStiffness => "N*m/rad",
+            RotDamping => "N*m*s/rad",
         }
     }
 }
@@ -151,6 +160,13 @@ const UNITS: &[(&str, Dim, f64, f64)] = &[
     ("m3/(s*Pa)", Dim::Leakage, 1.0, 0.0),
     ("l/(min*bar)", Dim::Leakage, 1e-3 / 60.0 / 1e5, 0.0),
     ("m/s2", Dim::Acceleration, 1.0, 0.0),
+    ("N*m", Dim::Torque, 1.0, 0.0),
+    ("kN*m", Dim::Torque, 1e3, 0.0),
+    ("N*m/rad", Dim::RotStiffness, 1.0, 0.0),
+    ("kN*m/rad", Dim::RotStiffness, 1e3, 0.0),
+    ("N*m/deg", Dim::RotStiffness, 1.0 / DEG, 0.0),
+    ("N*m*s/rad", Dim::RotDamping, 1.0, 0.0),
+    ("kN*m*s/rad", Dim::RotDamping, 1e3, 0.0),
 ];
 
 /// Converts `value` in `unit` to SI for dimension `dim`; `Err` lists the accepted units.

@@ -148,6 +148,7 @@ fn mechanics_conserve_energy_and_feel_base_acceleration() {
             &BaseMotion::still(g),
             [false, true, true],
             [0.0, -k_t * x[0], 0.0],
+            [0.0; 3],
             work,
         );
         [x[1], a[1], x[3], a[2]]

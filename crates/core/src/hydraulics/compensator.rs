@@ -20,6 +20,9 @@ pub struct Compensator {
     pub x: usize,
     /// Control node Y (pressure that, with the spring, opens it).
     pub y: usize,
+    /// Optional second Y node: the control pressure is then the (smoothed) larger of the two,
+    /// as a load-sensing shuttle valve selects it for a valve with two work ports.
+    pub y2: Option<usize>,
     /// Fully open area [m²].
     pub area_max: f64,
     /// Area when fully closed [m²].
@@ -30,7 +33,24 @@ pub struct Compensator {
     pub p_reg: f64,
 }
 
+/// Pressure band of the smooth maximum of a shuttle valve [Pa] (C¹ within ±0.5 bar).
+const SHUTTLE_BAND: f64 = 0.5e5;
+
 impl Compensator {
+    /// Control pressure on the Y side [Pa] from the node pressures `p`: `p_Y`, or the smooth
+    /// maximum `½(a + b + √((a − b)² + δ²))` of both Y nodes (exact when they differ by more
+    /// than a few δ; δ/2 high when equal).
+    #[inline]
+    pub fn control_pressure(&self, p: &[f64]) -> f64 {
+        match self.y2 {
+            None => p[self.y],
+            Some(y2) => {
+                let (a, b) = (p[self.y], p[y2]);
+                0.5 * (a + b + ((a - b) * (a - b) + SHUTTLE_BAND * SHUTTLE_BAND).sqrt())
+            }
+        }
+    }
+
     /// Open area [m²] for the control pressure difference `p_xy = p_X − p_Y` [Pa].
     #[inline]
     pub fn area(&self, p_xy: f64) -> f64 {
@@ -51,6 +71,7 @@ mod tests {
             b: 1,
             x: 1,
             y: 2,
+            y2: None,
             area_max: 1e-3,
             area_leak: 1e-9,
             p_set: 25e5,

@@ -17,6 +17,7 @@ pub mod accumulator;
 pub mod check_valve;
 pub mod compensator;
 pub mod cylinder;
+pub mod motor;
 pub mod orifice;
 pub mod pump;
 pub mod valve43;
@@ -26,6 +27,7 @@ pub use accumulator::Accumulator;
 pub use check_valve::PressureValve;
 pub use compensator::Compensator;
 pub use cylinder::Cylinder;
+pub use motor::Motor;
 pub use orifice::OrificeLaw;
 pub use pump::Pump;
 use serde::{Deserialize, Serialize};
@@ -87,6 +89,8 @@ pub enum Element {
     Accumulator(Accumulator),
     /// Double-acting cylinder.
     Cylinder(Cylinder),
+    /// Fixed-displacement motor.
+    Motor(Motor),
 }
 
 impl Element {
@@ -100,6 +104,7 @@ impl Element {
             Element::Pump(e) => &e.name,
             Element::Accumulator(e) => &e.name,
             Element::Cylinder(e) => &e.name,
+            Element::Motor(e) => &e.name,
         }
     }
 
@@ -171,7 +176,8 @@ pub struct HydScratch {
     pub elem: Vec<ElemFlow>,
     /// Net mass flow out of boundary (tank) nodes into the circuit [kg/s].
     pub tank_outflow: f64,
-    /// Mechanical power into the fluid from moving chambers, Σ p·dV/dt [W] (= F·v of cylinders).
+    /// Mechanical power the fluid delivers to the actuators [W]: Σ p·dV/dt of moving chambers
+    /// (= F·v of cylinders) plus T·ω of motors.
     pub work_power: f64,
 }
 
@@ -320,7 +326,7 @@ impl Circuit {
                     self.restriction(s, v.a, v.b, area, audit)
                 }
                 Element::Compensator(c) => {
-                    let area = c.area(s.p[c.x] - s.p[c.y]);
+                    let area = c.area(s.p[c.x] - c.control_pressure(&s.p));
                     self.restriction(s, c.a, c.b, area, audit)
                 }
                 Element::Valve(v) => {
@@ -388,6 +394,22 @@ impl Circuit {
                     s.work_power += c.force(s.p[c.a], s.p[c.b]) * v;
                     r
                 }
+                Element::Motor(mo) => {
+                    let w = inp.actuator_vel[mo.actuator];
+                    let md = mo.mass_flow(w, s.rho[mo.a], s.rho[mo.b]);
+                    let shaft = mo.torque(s.p[mo.a], s.p[mo.b]) * w;
+                    s.work_power += shaft;
+                    let disp = self.book(s, mo.a, mo.b, md, audit);
+                    let leak = self.restriction_laminar(s, mo.a, mo.b, mo.leakage, audit);
+                    ElemFlow {
+                        mdot: disp.mdot + leak.mdot,
+                        q: disp.q + leak.q,
+                        // the displacement flow's enthalpy drop minus the shaft power (second
+                        // order, motor.rs) plus the leakage's dissipation
+                        loss: if audit { disp.loss - shaft + leak.loss } else { 0.0 },
+                        ..Default::default()
+                    }
+                }
             };
             s.elem[ei] = f;
         }
@@ -415,6 +437,14 @@ impl Circuit {
         let rho = 0.5 * (s.rho[a] + s.rho[b]);
         let mdot = rho * g * (s.p[a] - s.p[b]);
         self.book(s, a, b, mdot, audit)
+    }
+
+    /// Shaft torque [N·m] of motor element `ei` from the last evaluation.
+    pub fn motor_torque(&self, s: &HydScratch, ei: usize) -> f64 {
+        match &self.elements[ei] {
+            Element::Motor(mo) => mo.torque(s.p[mo.a], s.p[mo.b]),
+            _ => 0.0,
+        }
     }
 
     /// Force [N] of cylinder element `ei` from the last evaluation.

@@ -389,6 +389,9 @@ impl MechParams {
     /// Joint accelerations (ψ̈, θ̈, s̈) for joint positions `q` = (ψ, θ, s), rates `qd`, the base
     /// motion, generalized actuator forces `q_force` = (slew torque [N·m], luffing torque about
     /// the hinge [N·m], telescope force [N]); joints not `active` are held (zero acceleration).
+    /// `drive_inertia` adds the reflected inertia of a drive train to a joint's diagonal
+    /// (slewing gears and motors [kg·m²]; 0 for none).
+    #[allow(clippy::too_many_arguments)] // joint state, base, mask, forces, drive inertia, work
     pub fn accelerations(
         &self,
         q: [f64; 3],
@@ -396,6 +399,7 @@ impl MechParams {
         base: &BaseMotion,
         active: [bool; 3],
         q_force: [f64; 3],
+        drive_inertia: [f64; 3],
         work: &mut MechWork,
     ) -> [f64; 3] {
         let (m, f) = self.mass_and_forces_of(q, qd, base, active, work);
@@ -411,6 +415,7 @@ impl MechParams {
                     mm[(k, j)] = m[(k, j)];
                 }
             }
+            mm[(k, k)] += drive_inertia[k];
         }
         // M is symmetric positive definite: Cholesky (3×3, no pivoting needed)
         match mm.cholesky() {
