@@ -419,12 +419,13 @@ fn summary_json(m: &Model, d: &Data, s: &RunStats, wall: f64) -> Value {
         "supply_pressure_min_bar": r(s.supply_min / 1e5, 3),
         "luffing_setpoint_saturated_s": r(s.saturated[0], 3),
         "telescoping_setpoint_saturated_s": r(s.saturated[1], 3),
+        "slewing_setpoint_saturated_s": r(s.saturated[2], 3),
         "luffing_at_limit_s": r(s.at_limit[0], 3),
         "telescoping_at_limit_s": r(s.at_limit[1], 3),
         "energy_pump_kj": r(a.pump / 1e3, 3),
         "energy_accumulator_kj": r(a.accumulator / 1e3, 3),
         "energy_losses_kj": r(a.losses / 1e3, 3),
-        "energy_cylinder_work_kj": r(a.work / 1e3, 3),
+        "energy_actuator_work_kj": r(a.work / 1e3, 3),
         "alarm_events": d.plc.safety.events.iter().map(|e| json!({
             "time_s": r(e.time, 3),
             "axis": e.axis.name(),
@@ -469,7 +470,16 @@ fn summary_text(sc: &Scenario, m: &Model, s: &RunStats, wall: f64) -> String {
         "  stroke           {:.3} .. {:.3} m\n",
         s.stroke[0], s.stroke[1]
     );
-    t += &format!("  peak power       total {:.1} kW = pump {:.1} kW + accumulators {:.1} kW (+ telescoping {:.1} kW)\n", s.p_peak[0] / 1e3, s.p_peak[1] / 1e3, s.p_peak[2] / 1e3, s.p_peak[3] / 1e3);
+    t += &format!("  peak power       total {:.1} kW; luffing pump {:.1} kW + accumulators {:.1} kW; telescoping {:.1} kW; slewing {:.1} kW\n", s.p_peak[0] / 1e3, s.p_peak[1] / 1e3, s.p_peak[2] / 1e3, s.p_peak[3] / 1e3, s.p_peak[4] / 1e3);
+    let e = s.drive_energy;
+    let e_tot = (e[0] + e[1] + e[2]).max(1e-9);
+    t += &format!(
+        "  energy           {:.0} kJ: luffing {:.0} %, telescoping {:.0} %, slewing {:.0} %\n",
+        e_tot / 1e3,
+        100.0 * e[0] / e_tot,
+        100.0 * e[1] / e_tot,
+        100.0 * e[2] / e_tot
+    );
     t += &format!(
         "  accumulators     min fluid {:.1} l, min pressure {:.1} bar; supply min {:.1} bar\n",
         s.acc_min[0] * 1e3,
@@ -477,8 +487,8 @@ fn summary_text(sc: &Scenario, m: &Model, s: &RunStats, wall: f64) -> String {
         s.supply_min / 1e5
     );
     t += &format!(
-        "  saturation       luffing {:.2} s, telescoping {:.2} s\n",
-        s.saturated[0], s.saturated[1]
+        "  saturation       luffing {:.2} s, telescoping {:.2} s, slewing {:.2} s\n",
+        s.saturated[0], s.saturated[1], s.saturated[2]
     );
     t += &format!(
         "  wall time        {:.2} s ({:.0}x real time)",

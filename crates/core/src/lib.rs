@@ -26,6 +26,7 @@ pub mod sim;
 pub mod solver;
 pub mod stats;
 pub mod table;
+pub mod tip;
 
 pub use data::Data;
 pub use error::{Error, Result};

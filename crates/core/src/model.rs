@@ -321,7 +321,10 @@ impl Model {
                 positive(&format!("drives.{key}.inertia"), dr.inertia)?;
                 positive(&format!("drives.{key}.brake.holding"), dr.brake.holding)?;
                 if !(dr.efficiency > 0.0 && dr.efficiency <= 1.0) {
-                    return Err(bad(&format!("drives.{key}.efficiency"), "must lie in (0, 1]"));
+                    return Err(bad(
+                        &format!("drives.{key}.efficiency"),
+                        "must lie in (0, 1]",
+                    ));
                 }
             }
         }

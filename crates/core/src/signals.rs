@@ -52,6 +52,8 @@ pub struct Outputs {
     pub tip_error: [f64; 3],
     /// Tip error in walkway axes [m].
     pub tip_error_w: [f64; 3],
+    /// Tip position, velocity and acceleration in the vessel, global and walkway frames.
+    pub tip_motion: crate::tip::TipMotion,
     /// Cylinder pin-to-pin length [m].
     pub cyl_length: f64,
     /// Cylinder piston velocity [m/s].
@@ -168,6 +170,7 @@ pub fn outputs(m: &Model, d: &mut Data) -> Outputs {
         (pose, true)
     };
     let mut o = Outputs {
+        tip_motion: crate::tip::tip_motion(m, d.time, &d.x, &d.dx),
         time: d.time,
         pose,
         mru,
@@ -206,7 +209,11 @@ pub fn outputs(m: &Model, d: &mut Data) -> Outputs {
         }
         // drive circuits: pump + accumulator power drawn, and the App. B pressures
         let tls = ci == 1 && m.tls_hyd.is_some();
-        let dr = if tls { m.tls_hyd.as_ref() } else { m.slew_hyd.as_ref() };
+        let dr = if tls {
+            m.tls_hyd.as_ref()
+        } else {
+            m.slew_hyd.as_ref()
+        };
         if let Some(dr) = dr {
             let r = &dr.roles;
             let press = [hh.p[r.supply], hh.p[r.port_a], hh.p[r.port_b]];
@@ -774,12 +781,42 @@ pub fn visit(
         hp[m.roles.rod],
     );
     for (name, key, desc, v) in [
-        ("TLS pump press", "tls_pump_press", "telescoping pump outlet pressure (0 with the velocity drive)", o.tls_press[0]),
-        ("TLS out press", "tls_out_press", "telescoping motor port driving outward (extend)", o.tls_press[1]),
-        ("TLS in press", "tls_in_press", "telescoping motor port driving inward (retract)", o.tls_press[2]),
-        ("SL pump press", "sl_pump_press", "slewing pump outlet pressure (0 with the kinematic drive)", o.slew_press[0]),
-        ("SL CCW press", "sl_ccw_press", "slewing motor port driving counter-clockwise (+ψ)", o.slew_press[1]),
-        ("SL CW press", "sl_cw_press", "slewing motor port driving clockwise (−ψ)", o.slew_press[2]),
+        (
+            "TLS pump press",
+            "tls_pump_press",
+            "telescoping pump outlet pressure (0 with the velocity drive)",
+            o.tls_press[0],
+        ),
+        (
+            "TLS out press",
+            "tls_out_press",
+            "telescoping motor port driving outward (extend)",
+            o.tls_press[1],
+        ),
+        (
+            "TLS in press",
+            "tls_in_press",
+            "telescoping motor port driving inward (retract)",
+            o.tls_press[2],
+        ),
+        (
+            "SL pump press",
+            "sl_pump_press",
+            "slewing pump outlet pressure (0 with the kinematic drive)",
+            o.slew_press[0],
+        ),
+        (
+            "SL CCW press",
+            "sl_ccw_press",
+            "slewing motor port driving counter-clockwise (+ψ)",
+            o.slew_press[1],
+        ),
+        (
+            "SL CW press",
+            "sl_cw_press",
+            "slewing motor port driving clockwise (−ψ)",
+            o.slew_press[2],
+        ),
     ] {
         s(name, key, "Pa", "bar", BAR, desc, v);
     }
@@ -892,6 +929,49 @@ pub fn visit(
         "true tip error, walkway z",
         o.tip_error_w[2],
     );
+    let tm = &o.tip_motion;
+    s(
+        "Tip error walkway y",
+        "tip_error_wy",
+        "m",
+        "m",
+        1.0,
+        "true tip error, walkway y",
+        o.tip_error_w[1],
+    );
+    for (k, ax) in ["x", "y", "z"].iter().enumerate() {
+        s(
+            &format!("Tip vessel {}", ax.to_uppercase()),
+            &format!("tip_vessel_{ax}"),
+            "m",
+            "m",
+            1.0,
+            "tip position in vessel coordinates",
+            tm.vessel[k],
+        );
+    }
+    for (k, ax) in ["x", "y", "z"].iter().enumerate() {
+        s(
+            &format!("Tip velocity {}", ax.to_uppercase()),
+            &format!("tip_vel_{ax}"),
+            "m/s",
+            "m/s",
+            1.0,
+            "physical tip velocity, global axes (quayside: joints only)",
+            tm.vel_global[k],
+        );
+    }
+    for (k, ax) in ["x", "y", "z"].iter().enumerate() {
+        s(
+            &format!("Tip acc walkway {ax}"),
+            &format!("tip_acc_w{ax}"),
+            "m/s2",
+            "m/s2",
+            1.0,
+            "physical tip acceleration, walkway axes (App. A table 10)",
+            tm.acc_walkway[k],
+        );
+    }
     s(
         "Luff rate",
         "luff_rate",
@@ -935,7 +1015,11 @@ pub fn visit(
         "m/s",
         1.0,
         "winch drum payout speed",
-        if m.tls_hyd.is_some() { x[sx::U_D] } else { d.drum_speed },
+        if m.tls_hyd.is_some() {
+            x[sx::U_D]
+        } else {
+            d.drum_speed
+        },
     );
     s(
         "Luff cyl stroke",

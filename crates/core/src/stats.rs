@@ -79,15 +79,15 @@ pub struct RunStats {
     pub stroke: [f64; 2],
     /// Peak total, pump, accumulator, |telescoping|, |slewing| power [W].
     pub p_peak: [f64; 5],
-    /// Energy per drive [J]: luffing (pump + accumulators, positive part), telescoping and
-    /// slewing (∫|P| dt), rectangle rule over the samples.
+    /// Energy per drive [J], ∫ max(P, 0) dt of the power each drive draws (hydraulic: its
+    /// pump + accumulators; ideal drives: |mechanical power|), rectangle rule over the samples.
     pub drive_energy: [f64; 3],
     /// Minimum accumulator fluid volume [m³] and gas pressure [Pa].
     pub acc_min: [f64; 2],
     /// Minimum supply pressure [Pa].
     pub supply_min: f64,
-    /// Time with the luffing / telescoping set point saturated [s].
-    pub saturated: [f64; 2],
+    /// Time with the luffing / telescoping / slewing set point saturated [s].
+    pub saturated: [f64; 3],
     /// Time at a working limit (luffing, telescoping) [s].
     pub at_limit: [f64; 2],
     /// Sample interval [s].
@@ -123,7 +123,7 @@ impl RunStats {
             drive_energy: [0.0; 3],
             acc_min: [f64::INFINITY; 2],
             supply_min: f64::INFINITY,
-            saturated: [0.0; 2],
+            saturated: [0.0; 3],
             at_limit: [0.0; 2],
             dt_sample,
             t_end: 0.0,
@@ -166,7 +166,7 @@ impl RunStats {
         for (e, pw) in self
             .drive_energy
             .iter_mut()
-            .zip([luff, o.p_tls.abs(), o.p_slew.abs()])
+            .zip([luff, o.p_tls.max(0.0), o.p_slew.max(0.0)])
         {
             *e += pw * self.dt_sample;
         }
@@ -180,6 +180,9 @@ impl RunStats {
         }
         if d.plc.last_sat[1] != 0.0 {
             self.saturated[1] += self.dt_sample;
+        }
+        if d.plc.last_sat[2] != 0.0 {
+            self.saturated[2] += self.dt_sample;
         }
         let lim = &m.plc;
         if th <= lim.luff_limits[0] || th >= lim.luff_limits[1] {

@@ -445,7 +445,7 @@ fn netlist(d: &Doc, k: &str, kind: CircuitKind) -> Result<Circuit, FileError> {
                     if (characteristic.xs()[0] != 0.0) || (characteristic.ys()[0] != 0.0) || (characteristic.xs().last() != Some(&1.0)) || (characteristic.ys().last() != Some(&1.0)) {
                         return Err(d.err(&format!("{edk}.setpoint"), "characteristic must run from (0, 0) to (1, 1) (fractions of full set point and nominal flow)"));
                     }
-                    edges.push((kind, Edge { from: node(&format!("{ek}.{from}"))?, to: node(&format!("{ek}.{to}"))?, area_max: area(&edk, "nominal_flow", "nominal_pressure_drop")?, characteristic, area_leak: d.nonneg(&format!("{ek}.leak_area"), Dim::Area)? }));
+                    edges.push((kind, Edge { from: node(&format!("{ek}.{from}"))?, to: node(&format!("{ek}.{to}"))?, area_max: area(&edk, "nominal_flow", "nominal_pressure_drop")?, characteristic, area_leak: d.nonneg(&format!("{ek}.leak_area"), Dim::Area)?, compensator: if d.has(&format!("{edk}.compensator")) { Some(d.pos(&format!("{edk}.compensator"), Dim::Pressure)?) } else { None } }));
                 }
                 if edges.is_empty() {
                     return Err(d.err(&ek, "a valve43 needs at least one of the edges pa, pb, at, bt"));
@@ -565,14 +565,19 @@ fn valve_inlet(c: &Circuit, i: usize, fallback: usize) -> usize {
 /// Reads the luffing circuit at `k` and finds its roles.
 pub fn circuit(d: &Doc, k: &str) -> Result<(Circuit, Roles), FileError> {
     let circ = netlist(d, k, CircuitKind::Luffing)?;
-    let cylinder = one(d, k, &circ, "cylinder", &|e| matches!(e, Element::Cylinder(_)))?;
+    let cylinder = one(d, k, &circ, "cylinder", &|e| {
+        matches!(e, Element::Cylinder(_))
+    })?;
     let pump = one(d, k, &circ, "pump", &|e| matches!(e, Element::Pump(_)))?;
     let accumulator = one(d, k, &circ, "accumulator", &|e| {
         matches!(e, Element::Accumulator(_))
     })?;
     let valve = one(d, k, &circ, "valve43", &|e| matches!(e, Element::Valve(_)))?;
     if circ.elements.iter().any(|e| matches!(e, Element::Motor(_))) {
-        return Err(d.err(&format!("{k}.elements"), "the luffing circuit drives a cylinder, not a motor"));
+        return Err(d.err(
+            &format!("{k}.elements"),
+            "the luffing circuit drives a cylinder, not a motor",
+        ));
     }
     let (cap, rod) = match &circ.elements[cylinder] {
         Element::Cylinder(c) => (c.a, c.b),
@@ -596,19 +601,33 @@ pub fn circuit(d: &Doc, k: &str) -> Result<(Circuit, Roles), FileError> {
 }
 
 /// Reads a motor drive circuit (telescoping or slewing) at `k` and finds its roles.
-pub fn drive_circuit(d: &Doc, k: &str, kind: CircuitKind) -> Result<(Circuit, DriveRoles), FileError> {
+pub fn drive_circuit(
+    d: &Doc,
+    k: &str,
+    kind: CircuitKind,
+) -> Result<(Circuit, DriveRoles), FileError> {
     let circ = netlist(d, k, kind)?;
     let motor = one(d, k, &circ, "motor", &|e| matches!(e, Element::Motor(_)))?;
     let pump = one(d, k, &circ, "pump", &|e| matches!(e, Element::Pump(_)))?;
     let valve = one(d, k, &circ, "valve43", &|e| matches!(e, Element::Valve(_)))?;
-    if circ.elements.iter().any(|e| matches!(e, Element::Cylinder(_))) {
-        return Err(d.err(&format!("{k}.elements"), format!("the {} circuit drives a motor, not a cylinder", circ.name)));
+    if circ
+        .elements
+        .iter()
+        .any(|e| matches!(e, Element::Cylinder(_)))
+    {
+        return Err(d.err(
+            &format!("{k}.elements"),
+            format!("the {} circuit drives a motor, not a cylinder", circ.name),
+        ));
     }
     let accs: Vec<usize> = (0..circ.elements.len())
         .filter(|&i| matches!(circ.elements[i], Element::Accumulator(_)))
         .collect();
     if accs.len() > 1 {
-        return Err(d.err(&format!("{k}.elements"), "at most one accumulator element (use its count)"));
+        return Err(d.err(
+            &format!("{k}.elements"),
+            "at most one accumulator element (use its count)",
+        ));
     }
     let (port_a, port_b) = match &circ.elements[motor] {
         Element::Motor(m) => (m.a, m.b),
@@ -631,7 +650,11 @@ pub fn drive_circuit(d: &Doc, k: &str, kind: CircuitKind) -> Result<(Circuit, Dr
 
 /// Reads the hydraulic drive `drives.<name>` with its circuit `hydraulics.<name>`, or `None`
 /// when `drives.<name>.model = "velocity"` (the ideal velocity source).
-fn hydraulic_drive(d: &Doc, name: &str, kind: CircuitKind) -> Result<Option<HydraulicDrive>, FileError> {
+fn hydraulic_drive(
+    d: &Doc,
+    name: &str,
+    kind: CircuitKind,
+) -> Result<Option<HydraulicDrive>, FileError> {
     let k = format!("drives.{name}");
     let model = d.str(&format!("{k}.model"))?;
     match model.as_str() {
@@ -648,16 +671,31 @@ fn hydraulic_drive(d: &Doc, name: &str, kind: CircuitKind) -> Result<Option<Hydr
     let rot = kind == CircuitKind::Slewing;
     // slewing: output = slew angle; telescoping: output = drum payout [m] through the drum radius
     let (f_dim, c_dim, s_dim, k_dim, d_dim) = if rot {
-        (Dim::Torque, Dim::RotDamping, Dim::AngularSpeed, Dim::RotStiffness, Dim::RotDamping)
+        (
+            Dim::Torque,
+            Dim::RotDamping,
+            Dim::AngularSpeed,
+            Dim::RotStiffness,
+            Dim::RotDamping,
+        )
     } else {
-        (Dim::Force, Dim::Damping, Dim::Speed, Dim::Stiffness, Dim::Damping)
+        (
+            Dim::Force,
+            Dim::Damping,
+            Dim::Speed,
+            Dim::Stiffness,
+            Dim::Damping,
+        )
     };
     let gear = d.pos(&format!("{k}.gear_ratio"), Dim::Dimensionless)?;
     let (ratio, drum_j) = if rot {
         (gear, 0.0)
     } else {
         let r = d.pos(&format!("{k}.drum_radius"), Dim::Length)?;
-        (gear / r, d.nonneg(&format!("{k}.drum_inertia"), Dim::Inertia)? / (r * r))
+        (
+            gear / r,
+            d.nonneg(&format!("{k}.drum_inertia"), Dim::Inertia)? / (r * r),
+        )
     };
     let j_motor = d.nonneg(&format!("{k}.motor_inertia"), Dim::Inertia)?;
     Ok(Some(HydraulicDrive {

@@ -28,7 +28,7 @@ fn bench(c: &mut Criterion) {
     });
     g.finish();
     let d = Data::new(&m).unwrap();
-    let mut hyd = m.luffing.scratch();
+    let mut hyd = m.scratch();
     let mut mech = Default::default();
     let mut dx = vec![0.0; m.n_states];
     c.bench_function("plant_rhs", |b| {

@@ -50,7 +50,7 @@ fn reference() -> Vec<f64> {
     let m = model(1e-3);
     let mut d = Data::new(&m).unwrap();
     let inputs = Cell::new(PlantInputs::default());
-    let hyd = RefCell::new(m.luffing.scratch());
+    let hyd = RefCell::new(m.scratch());
     let mech = RefCell::new(gw_core::mechanics::MechWork::default());
     let n = m.n_states;
     let f = |x: &[f64], _p: &[f64], t: f64, dx: &mut [f64]| {

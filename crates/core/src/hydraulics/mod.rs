@@ -176,6 +176,8 @@ pub struct HydScratch {
     pub elem: Vec<ElemFlow>,
     /// Net mass flow out of boundary (tank) nodes into the circuit [kg/s].
     pub tank_outflow: f64,
+    /// Whether the boundary nodes' pressure, density and bulk modulus are filled in.
+    pub boundaries_ready: bool,
     /// Mechanical power the fluid delivers to the actuators [W]: Σ p·dV/dt of moving chambers
     /// (= F·v of cylinders) plus T·ω of motors.
     pub work_power: f64,
@@ -234,6 +236,7 @@ impl Circuit {
             elem: vec![ElemFlow::default(); self.elements.len()],
             tank_outflow: 0.0,
             work_power: 0.0,
+            boundaries_ready: false,
         }
     }
 
@@ -293,18 +296,23 @@ impl Circuit {
     ) {
         for (i, n) in self.nodes.iter().enumerate() {
             let p = match (n.fixed_pressure, self.node_state[i]) {
-                (Some(p), _) => p,
-                (None, Some(k)) => x[k],
-                (None, None) => 0.0,
+                // boundary nodes never change: their fluid state is computed once per scratch
+                (Some(_), _) if s.boundaries_ready => None,
+                (Some(p), _) => Some(p),
+                (None, Some(k)) => Some(x[k]),
+                (None, None) => Some(0.0),
             };
-            s.p[i] = p;
-            let (rho, beta) = self.fluid.state(p);
-            s.rho[i] = rho;
-            s.beta[i] = beta;
+            if let Some(p) = p {
+                s.p[i] = p;
+                let (rho, beta) = self.fluid.state(p);
+                s.rho[i] = rho;
+                s.beta[i] = beta;
+            }
             s.vol[i] = n.volume;
             s.dvol[i] = 0.0;
             s.mdot_net[i] = 0.0;
         }
+        s.boundaries_ready = true;
         s.work_power = 0.0;
         // chamber volumes first: they belong to the nodes
         for e in &self.elements {
@@ -337,7 +345,16 @@ impl Circuit {
                     let mut tot = ElemFlow::default();
                     for (kind, edge) in &v.edges {
                         let area = Valve43::edge_area(*kind, edge, xs);
-                        let f = self.restriction(s, edge.from, edge.to, area, audit);
+                        let f = match edge.compensator {
+                            None => self.restriction(s, edge.from, edge.to, area, audit),
+                            Some(pc) => {
+                                let (a, b) = (edge.from, edge.to);
+                                let rho = 0.5 * (s.rho[a] + s.rho[b]);
+                                let dp = valve43::compensated_dp(s.p[a] - s.p[b], pc);
+                                let mdot = self.law.mass_flow(area, rho, self.fluid.viscosity, dp);
+                                self.book(s, a, b, mdot, audit)
+                            }
+                        };
                         tot.mdot += f.mdot;
                         tot.q += f.q;
                         tot.edge_q[kind.index()] = f.q;
@@ -406,7 +423,11 @@ impl Circuit {
                         q: disp.q + leak.q,
                         // the displacement flow's enthalpy drop minus the shaft power (second
                         // order, motor.rs) plus the leakage's dissipation
-                        loss: if audit { disp.loss - shaft + leak.loss } else { 0.0 },
+                        loss: if audit {
+                            disp.loss - shaft + leak.loss
+                        } else {
+                            0.0
+                        },
                         ..Default::default()
                     }
                 }

@@ -24,6 +24,27 @@ pub struct Edge {
     pub characteristic: MonotoneTable,
     /// Closed-edge leakage area [m²].
     pub area_leak: f64,
+    /// Individual pressure compensator of this edge: the pressure drop [Pa] it lets the edge
+    /// see at most (`None` = plain edge). See [`compensated_dp`].
+    pub compensator: Option<f64>,
+}
+
+/// Pressure drop [Pa] a metering edge sees behind its individual 2-way compensator set to
+/// `p_c` [Pa] when `dp` [Pa] lies across both: `dp/(1 + (dp/p_c)⁸)^(1/8)` — `dp` while it is
+/// below the setting, `p_c` above, C^∞ in between (the compensator's regulation range).
+///
+/// A compensator in series with its edge with no volume between them is a restrictive
+/// pressure-compensated flow control: the flow through the edge is then `q(set point)` at
+/// `p_c` whatever the load, in both the meter-in (motoring) and the meter-out (overrunning)
+/// sense. Folding the pair into one element removes the tiny intermediate volume, whose
+/// >100 Hz pressure dynamics the model does not need (`docs/model.md` §Telescoping and slewing
+/// drives).
+#[inline]
+pub fn compensated_dp(dp: f64, p_c: f64) -> f64 {
+    let r = dp / p_c;
+    let r2 = r * r;
+    let r4 = r2 * r2;
+    dp / (1.0 + r4 * r4).sqrt().sqrt().sqrt()
 }
 
 /// The four metering edges of a 4/3 valve.
