@@ -132,9 +132,7 @@ fn main() -> ExitCode {
             cmd: ScenarioCmd::Check { file },
         } => run::check(&file),
         Cmd::Tests => {
-            let mut ids = gw_scenario::quayside::all_2d_ids();
-            ids.extend(gw_scenario::quayside::slewing_ids());
-            for id in ids {
+            for id in gw_scenario::quayside::all_ids() {
                 let sc = gw_scenario::quayside::scenario(&id.to_string())
                     .expect("catalogue ids are valid");
                 run::say(&format!(
@@ -144,7 +142,7 @@ fn main() -> ExitCode {
                     sc.duration
                 ));
             }
-            run::say("(slewing tests use a kinematic slewing drive until the 3-D model's hydraulic slewing drive)");
+            run::say("(crane hook mode tests carry a 1000 kg hook load, heave tests 500 kg)");
             Ok(())
         }
         Cmd::Params => {

@@ -1,7 +1,7 @@
 //! The quayside tracking-error tests of thesis App. A, addressed by their PLC test ID
 //! (App. A §2.5): mode digit (1 PTM, 2 CHM), actuator digit (1 telescoping, 2 slewing,
-//! 3 luffing) and speed (025, 050, 075, 100 %), e.g. 13100 = luffing 100 % PTM,
-//! 21050 = telescoping 50 % CHM.
+//! 3 luffing; 4 = the heave test the thesis recommends, §9.2) and speed (025, 050, 075, 100 %),
+//! e.g. 13100 = luffing 100 % PTM, 21050 = telescoping 50 % CHM, 14100 = heave 100 %.
 //!
 //! Per test: amplitude and speed from tables 3-5, period T = 2πA/V (§2.3; the tables print it
 //! rounded), duration from the tables, start configuration (§2.4: stroke 5 m, slew 90°, luff
@@ -10,8 +10,16 @@
 //! divided by √2 (§2.4.1), tanh ramp with A = 50/t_max (0.41 for luffing 100 %) and B = π (§3.4).
 //! The pedestal stands still; the motion reaches the PLC only as MRU signals; AMC is on and the
 //! reference locked at the start.
+//!
+//! Loads (thesis §1.1): crane hook mode tests carry the 1000 kg hook load at the tip (the hook
+//! is a point mass at the tip sheave; its pendulum swing is not modelled). The heave test
+//! (our definition, after §9.2: "heave test with 500 kg hook load, luffing and telescoping
+//! compensating") imposes a heave sine on the MRU with the gangway at 10° luffing, so the tip's
+//! vertical motion needs luffing (walkway z = cos 10° of it) and telescoping (walkway x =
+//! sin 10°, plus the second-order arc), amplitude 1.5 m at every speed, speed 0.25-1.0 m/s
+//! (the telescoping test speeds), 500 kg at the tip.
 
-use crate::scenario::{OutputSpec, ParamsSource, Scenario};
+use crate::scenario::{OutputSpec, ParamsSource, PayloadSpec, Scenario};
 use crate::Error;
 use gw_core::model::{Initial, Mode};
 use gw_core::motion::{Excitation, Sine, TanhRamp};
@@ -51,13 +59,35 @@ pub fn all_2d_ids() -> Vec<u32> {
     v
 }
 
-/// The slewing test ids (App. A table 4), run with the kinematic slewing drive.
+/// The slewing test ids (App. A table 4).
 pub fn slewing_ids() -> Vec<u32> {
     SPEEDS.iter().map(|s| 12_000 + s).collect()
 }
 
+/// The heave test ids (combined luffing and telescoping, 500 kg hook load).
+pub fn heave_ids() -> Vec<u32> {
+    SPEEDS.iter().map(|s| 14_000 + s).collect()
+}
+
+/// Every test id of the catalogue: luffing, telescoping, slewing and heave.
+pub fn all_ids() -> Vec<u32> {
+    let mut v = all_2d_ids();
+    v.extend(slewing_ids());
+    v.extend(heave_ids());
+    v
+}
+
+/// Hook load of the crane hook mode [kg] (thesis §1.1: cargo up to 1000 kg).
+pub const CHM_HOOK_LOAD: f64 = 1000.0;
+/// Hook load of the heave test [kg] (thesis §9.2; = the PTM live load of §1.1).
+pub const HEAVE_HOOK_LOAD: f64 = 500.0;
+/// Luffing angle of the heave test [deg] (inside the ±18° PTM alarm limits for the 1.5 m heave).
+const HEAVE_LUFF_DEG: f64 = 10.0;
+/// Heave amplitude of the heave test [m].
+const HEAVE_AMPLITUDE: f64 = 1.5;
+
 /// What a valid test id is, appended to every id error.
-pub const ID_HELP: &str = "a test id has 5 digits: mode (1 PTM, 2 CHM), actuator (1 telescoping, 2 slewing, 3 luffing), speed (025, 050, 075, 100), e.g. 13100 = luffing 100 % PTM; CHM exists only for telescoping; `gangway tests` lists them";
+pub const ID_HELP: &str = "a test id has 5 digits: mode (1 PTM, 2 CHM), actuator (1 telescoping, 2 slewing, 3 luffing, 4 heave = luffing + telescoping), speed (025, 050, 075, 100), e.g. 13100 = luffing 100 % PTM; CHM exists only for telescoping; `gangway tests` lists them";
 
 /// Parses and looks up a test id.
 pub fn spec(id_text: &str) -> Result<TestSpec, Error> {
@@ -95,7 +125,13 @@ pub fn spec(id_text: &str) -> Result<TestSpec, Error> {
             }
             ([1.5, 3.0, 4.5, 6.0][k] * deg, [6.0, 6.0, 9.0, 9.0][k] * deg, [320.0, 160.0, 160.0, 41.0][k])
         }
-        _ => return Err(bad(format!("test id {id}: actuator digit {actuator} must be 1 (telescoping), 2 (slewing) or 3 (luffing)"))),
+        4 => {
+            if mode == 2 {
+                return Err(bad(format!("test id {id}: the heave test is a personnel transfer mode (1) test")));
+            }
+            ([0.25, 0.5, 0.75, 1.0][k], HEAVE_AMPLITUDE, [640.0, 320.0, 210.0, 160.0][k])
+        }
+        _ => return Err(bad(format!("test id {id}: actuator digit {actuator} must be 1 (telescoping), 2 (slewing), 3 (luffing) or 4 (heave)"))),
     };
     Ok(TestSpec {
         id,
@@ -106,6 +142,15 @@ pub fn spec(id_text: &str) -> Result<TestSpec, Error> {
         amplitude,
         duration,
     })
+}
+
+fn hook(mass: f64) -> PayloadSpec {
+    PayloadSpec {
+        name: "hook load".into(),
+        mass,
+        carrier: gw_core::mechanics::Carrier::Telescope,
+        position: None,
+    }
 }
 
 /// The scenario of a test.
@@ -186,6 +231,21 @@ pub fn scenario(id_text: &str) -> Result<Scenario, Error> {
                 )
             }
         }
+        4 => (
+            vec![Sine {
+                dof: 2,
+                amplitude: t.amplitude,
+                period,
+                phase: 0.0,
+            }],
+            Initial {
+                slew: 90.0 * deg,
+                luff: HEAVE_LUFF_DEG * deg,
+                stroke: 5.0,
+            },
+            None,
+            "heave",
+        ),
         _ => {
             let stroke = if t.percent == 100 { 1.2 } else { 5.0 };
             (
@@ -233,7 +293,11 @@ pub fn scenario(id_text: &str) -> Result<Scenario, Error> {
             plots: true,
         },
         mru: None,
-        payloads: Vec::new(),
+        payloads: match (t.actuator, t.mode) {
+            (4, _) => vec![hook(HEAVE_HOOK_LOAD)],
+            (_, 2) => vec![hook(CHM_HOOK_LOAD)],
+            _ => Vec::new(),
+        },
         sea_check: None,
         origin: format!("quayside {}", t.id),
         lines: Vec::new(),

@@ -611,15 +611,23 @@ fn catalogue_ids() {
         assert_eq!(sc.duration, t.duration);
         sc.compile().unwrap();
     }
-    // slewing tests run with the kinematic slewing drive
     for id in quayside::slewing_ids() {
         quayside::scenario(&id.to_string())
             .unwrap()
             .compile()
             .unwrap();
     }
+    // loads: CHM tests carry the 1000 kg hook, heave tests 500 kg at the tip, PTM tests none
+    for (id, load) in [("21100", 1000.0), ("14050", 500.0), ("11100", 0.0), ("13100", 0.0)] {
+        let m = quayside::scenario(id).unwrap().compile().unwrap();
+        let total: f64 = m.mech.payloads.iter().map(|p| p.mass).sum();
+        assert_eq!(total, load, "{id}");
+    }
+    let heave = quayside::scenario("14100").unwrap().compile().unwrap();
+    assert!((heave.initial.luff.to_degrees() - 10.0).abs() < 1e-12);
+    assert_eq!(quayside::all_ids().len(), 20);
     for bad in [
-        "13101", "33100", "23100", "22100", "abc", "1310", "131000", "03100",
+        "13101", "33100", "23100", "22100", "24100", "15100", "abc", "1310", "131000", "03100",
     ] {
         match quayside::scenario(bad) {
             Err(Error::Test(m)) => assert!(m.contains(quayside::ID_HELP), "{bad}: {m}"),

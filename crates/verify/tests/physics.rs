@@ -471,10 +471,8 @@ fn initial_state_is_static_equilibrium() {
 /// centimetres the feed-forward leaves (docs/model.md §Gains).
 #[test]
 fn all_quayside_tests_track_within_5_cm() {
-    // luffing, telescoping and (kinematic drive) slewing tests
-    let mut ids = gw_scenario::quayside::all_2d_ids();
-    ids.extend(gw_scenario::quayside::slewing_ids());
-    for id in ids {
+    // luffing, telescoping, slewing and heave tests, hydraulic drives
+    for id in gw_scenario::quayside::all_ids() {
         let m = quayside_model(&id.to_string(), |_| {});
         let mut worst: f64 = 0.0;
         run(&m, 20, |_, o| worst = worst.max(o.tip_error_norm()));
