@@ -367,7 +367,8 @@ impl Data {
         };
         let settle_steps = (m.opt.settle_time / m.opt.dt).round() as u64;
         for _ in 0..settle_steps {
-            d.integrate(m, PlantInputs::default())?;
+            let inp = d.plant_inputs();
+            d.integrate(m, inp)?;
         }
         d.step = 0;
         d.time = 0.0;
@@ -517,6 +518,11 @@ pub fn step_begin(m: &Model, d: &mut Data) {
     }
     d.drum_speed = d.tls_delay.push(d.applied.tls * m.tls_drive.max_speed);
     d.slew_speed = d.slew_delay.push(d.applied.slew * m.slew_drive.max_speed);
+}
+
+/// Second half of a step: the drives' brakes follow the applied set points (as the PLC or an
+/// external caller left them), then the plant is integrated from t to t + dt.
+pub fn step_end(m: &Model, d: &mut Data) -> Result<()> {
     // holding brakes: released while the set point is non-zero, applied (anchored where the
     // output is) once it has been zero for the brake's apply delay
     let dt = m.opt.dt;
@@ -538,10 +544,6 @@ pub fn step_begin(m: &Model, d: &mut Data) {
             }
         }
     }
-}
-
-/// Second half of a step: integrate the plant from t to t + dt.
-pub fn step_end(m: &Model, d: &mut Data) -> Result<()> {
     let inp = d.plant_inputs();
     if inp != d.last_inputs {
         d.solver.inputs_changed = true;

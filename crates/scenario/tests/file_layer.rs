@@ -618,7 +618,12 @@ fn catalogue_ids() {
             .unwrap();
     }
     // loads: CHM tests carry the 1000 kg hook, heave tests 500 kg at the tip, PTM tests none
-    for (id, load) in [("21100", 1000.0), ("14050", 500.0), ("11100", 0.0), ("13100", 0.0)] {
+    for (id, load) in [
+        ("21100", 1000.0),
+        ("14050", 500.0),
+        ("11100", 0.0),
+        ("13100", 0.0),
+    ] {
         let m = quayside::scenario(id).unwrap().compile().unwrap();
         let total: f64 = m.mech.payloads.iter().map(|p| p.mass).sum();
         assert_eq!(total, load, "{id}");

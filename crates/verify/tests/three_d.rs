@@ -1,0 +1,242 @@
+//! The 3-D model: reduction to the 2-D model, the hydraulic telescoping and slewing drives
+//! (speed at 100 %, brakes, relief-limited stop) and a six-degree-of-freedom offshore run.
+
+use gw_core::model::sx;
+use gw_core::signals;
+use gw_core::stats::RunStats;
+use gw_core::{Data, Model};
+use gw_verify::{quayside_model, run};
+
+const DEG: f64 = std::f64::consts::PI / 180.0;
+
+fn scenario_model(file: &str, adjust: impl FnOnce(&mut gw_scenario::Scenario)) -> Model {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let mut sc = gw_scenario::scenario::read(&root.join(file)).expect("example scenario reads");
+    adjust(&mut sc);
+    sc.compile().expect("example scenario compiles")
+}
+
+/// Runs `m` with the PLC's set points replaced by `force(t)` (luff, tls, slew) from `t_on` on;
+/// calls `each` every step.
+fn run_forced(
+    m: &Model,
+    t_on: f64,
+    force: impl Fn(f64) -> [f64; 3],
+    mut each: impl FnMut(&Data),
+) -> Data {
+    let mut d = Data::new(m).expect("initial state");
+    let n = (m.opt.duration / m.opt.dt).round() as u64;
+    for _ in 0..n {
+        gw_core::step_begin(m, &mut d);
+        if d.time >= t_on {
+            let [l, t, s] = force(d.time);
+            d.applied.luff = l;
+            d.applied.tls = t;
+            d.applied.slew = s;
+        }
+        gw_core::step_end(m, &mut d).expect("step converges");
+        each(&d);
+    }
+    d
+}
+
+/// With slewing free (hydraulic slewing drive, dynamic slew joint) but nothing to compensate
+/// out of the luffing plane — test 13100, roll about the vessel's x axis with the gangway over
+/// port side — the 3-D model gives the 2-D model's motion (slew joint locked, no slewing
+/// control).
+#[test]
+fn three_d_model_reduces_to_two_d_without_slewing_and_out_of_plane_motion() {
+    let full = quayside_model("13100", |_| {});
+    assert!(full.slew_hyd.is_some() && full.active[0]);
+    let mut flat = full.clone();
+    flat.slew_hyd = None;
+    flat.active[0] = false;
+    flat.plc.slew_active = false;
+    let flat = flat.compile().unwrap();
+    let sample = |m: &Model| {
+        let mut v = Vec::new();
+        run(m, 100, |d, o| {
+            v.push((d.x[sx::THETA], d.x[sx::S], d.x[sx::PSI], o.tip_error_w))
+        });
+        v
+    };
+    let (a, b) = (sample(&full), sample(&flat));
+    assert_eq!(a.len(), b.len());
+    let (mut dth, mut ds, mut dpsi, mut dy): (f64, f64, f64, f64) = (0.0, 0.0, 0.0, 0.0);
+    for (x, y) in a.iter().zip(&b) {
+        dth = dth.max((x.0 - y.0).abs());
+        ds = ds.max((x.1 - y.1).abs());
+        dpsi = dpsi.max((x.2 - 90.0 * DEG).abs());
+        dy = dy.max(x.3[1].abs());
+    }
+    // 1e-6 rad ≙ 20 µm at the tip
+    assert!(dth < 1e-6, "luffing differs by {dth:e} rad");
+    assert!(ds < 1e-6, "stroke differs by {ds:e} m");
+    assert!(dpsi < 1e-6, "slew angle moved by {dpsi:e} rad");
+    assert!(dy < 1e-5, "out-of-plane tip error {dy:e} m");
+}
+
+/// 100 % set point: the telescoping drive runs at its 1 m/s and the slewing drive at its
+/// 0.5 rpm = 3°/s (fig. 1.10: −0 % / +5 %), each from the valve's compensated flow through the
+/// motor displacement and gear ratio (docs/model.md §Telescoping and slewing drives).
+#[test]
+fn drives_reach_their_rated_speed_at_full_set_point() {
+    let m = quayside_model("12100", |sc| {
+        sc.amc = false;
+        sc.duration = 6.0;
+        sc.excitation = gw_core::motion::Excitation::Sines {
+            sines: vec![],
+            ramp: None,
+        };
+    });
+    let (mut tls, mut slew) = (Vec::new(), Vec::new());
+    run_forced(
+        &m,
+        0.0,
+        |t| {
+            if t < 3.0 {
+                [0.0, 1.0, 1.0]
+            } else {
+                [0.0, -1.0, -1.0]
+            }
+        },
+        |d| {
+            if (2.0..3.0).contains(&d.time) {
+                tls.push(d.x[sx::S_D]);
+                slew.push(d.x[sx::PSI_D]);
+            }
+            if d.time > 5.0 {
+                tls.push(-d.x[sx::S_D]);
+                slew.push(-d.x[sx::PSI_D]);
+            }
+        },
+    );
+    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+    let (vt, vs) = (mean(&tls), mean(&slew) / DEG);
+    assert!((0.99..=1.05).contains(&vt), "telescoping {vt} m/s");
+    assert!((2.97..=3.15).contains(&vs), "slewing {vs} deg/s");
+}
+
+/// With AMC off at 45° luffing and the 1000 kg hook load (test 21100's configuration), the
+/// applied winch brake holds the telescope: once the motor's leakage has let the trapped port
+/// pressure go, the brake spring takes the load along the telescope (a static deflection of
+/// F/k_b at the drum), and then nothing creeps.
+#[test]
+fn winch_brake_holds_the_telescope_at_45_degrees() {
+    let m = quayside_model("21100", |sc| {
+        sc.amc = false;
+        sc.duration = 20.0;
+    });
+    let dr = m.tls_hyd.as_ref().unwrap();
+    let load: f64 = (m.mech.telescope.mass + m.mech.payloads.iter().map(|p| p.mass).sum::<f64>())
+        * m.gravity
+        * (45.0 * DEG).sin();
+    let s0 = m.initial.stroke;
+    let (mut worst, mut at10): (f64, f64) = (0.0, 0.0);
+    let d = run(&m, 100, |d, o| {
+        worst = worst.max((d.x[sx::S] - s0).abs());
+        if (o.time - 10.0).abs() < 1e-9 {
+            at10 = d.x[sx::S];
+        }
+    });
+    assert!(d.tls_brake.is_some());
+    assert!(
+        worst < 1.5 * load / dr.brake.stiffness,
+        "telescope moved {worst} m (brake deflection {} m)",
+        load / dr.brake.stiffness
+    );
+    assert!(
+        (d.x[sx::S] - at10).abs() < 1e-4,
+        "creep {} m",
+        d.x[sx::S] - at10
+    );
+}
+
+/// A full-speed slew stopped by closing the valve: the slewing inertia overruns the motors,
+/// the cross-port relief caps the pressure (260 bar setting, fully open at 270 bar) and the
+/// slew comes to rest within the relief-limited stopping angle J·ω²/(2·T_relief), plus what
+/// the slew travels while the spool closes.
+#[test]
+fn slewing_stop_is_limited_by_the_cross_port_relief() {
+    let m = quayside_model("12100", |sc| {
+        sc.amc = false;
+        sc.duration = 9.0;
+        sc.excitation = gw_core::motion::Excitation::Sines {
+            sines: vec![],
+            ramp: None,
+        };
+    });
+    let dr = m.slew_hyd.as_ref().unwrap();
+    let (mut p_max, mut psi_stop, mut psi_at_close, mut w0) = (0.0f64, 0.0, 0.0, 0.0);
+    let d = run_forced(
+        &m,
+        0.0,
+        |t| [0.0, 0.0, if t < 5.0 { 1.0 } else { 0.0 }],
+        |d| {
+            let h = &d.plant_scratch().slew;
+            if d.time > 5.0 {
+                p_max = p_max.max(h.p[dr.roles.port_a].max(h.p[dr.roles.port_b]));
+                psi_stop = d.x[sx::PSI];
+            } else {
+                psi_at_close = d.x[sx::PSI];
+                w0 = d.x[sx::PSI_D];
+            }
+        },
+    );
+    assert!(d.x[sx::PSI_D].abs() < 1e-3 * DEG, "still slewing");
+    assert!(
+        (250e5..=272e5).contains(&p_max),
+        "peak port pressure {} bar",
+        p_max / 1e5
+    );
+    // stopping angle bound: inertia about the slew axis (Kane's M_ψψ + drive) and relief torque
+    let base = gw_core::mechanics::BaseMotion::still(m.gravity);
+    let q = [d.x[sx::PSI], d.x[sx::THETA], d.x[sx::S]];
+    let (mm, _) = m
+        .mech
+        .mass_and_forces(q, [0.0; 3], &base, &mut Default::default());
+    let j = mm[(0, 0)] + dr.inertia;
+    let disp = match &dr.circuit.elements[dr.roles.motor] {
+        gw_core::hydraulics::Element::Motor(mo) => mo.displacement,
+        _ => unreachable!(),
+    };
+    let t_relief = dr.ratio * disp * 265e5;
+    let travel = psi_stop - psi_at_close;
+    let bound = j * w0 * w0 / (2.0 * t_relief);
+    assert!(
+        travel > 0.3 * bound,
+        "stopped in {travel} rad, bound {bound}"
+    );
+    assert!(
+        travel < bound + w0 * 0.15,
+        "stopped in {travel} rad, bound {bound}"
+    );
+}
+
+/// An offshore run with sinusoids on all six degrees of freedom (scenarios/offshore_6dof.toml):
+/// AMC with hydraulic luffing, telescoping and slewing keeps the 3-D tip error at centimetres,
+/// against the rigid-body motion without AMC; every drive takes a share of the energy.
+#[test]
+fn six_dof_offshore_run_keeps_the_3d_tip_error_small() {
+    let stats = |amc: bool| {
+        let m = scenario_model("scenarios/offshore_6dof.toml", |sc| sc.amc = amc);
+        let mut st = RunStats::new(m.opt.dt * 20.0);
+        run(&m, 20, |d, o| st.update(&m, d, o));
+        st
+    };
+    let (on, off) = (stats(true), stats(false));
+    assert!(on.err_rms() < 0.03, "AMC on rms {}", on.err_rms());
+    assert!(on.err_max() < 0.06, "AMC on max {}", on.err_max());
+    assert!(
+        off.err_rms() > 10.0 * on.err_rms(),
+        "off {} on {}",
+        off.err_rms(),
+        on.err_rms()
+    );
+    let e = on.drive_energy;
+    let tot: f64 = e.iter().sum();
+    for (k, share) in e.iter().map(|x| x / tot).enumerate() {
+        assert!(share > 0.02 && share < 0.95, "drive {k}: share {share}");
+    }
+    let _ = signals::outputs;
+}
