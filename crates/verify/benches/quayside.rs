@@ -1,5 +1,7 @@
-//! Benchmarks: wall time of quayside test 13100 (41 s simulated, full model, one thread) and of
-//! one plant right-hand-side evaluation. The real-time factor is 41 s / the measured time.
+//! Benchmarks: wall time of quayside test 13100 (41 s simulated, full model, one thread), of the
+//! 3-D offshore run scenarios/offshore_6dof.toml (60 s, six vessel motions, three hydraulic
+//! drives) and of one plant right-hand-side evaluation. The real-time factor is the simulated
+//! duration / the measured time.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use gw_core::Data;
@@ -24,6 +26,24 @@ fn bench(c: &mut Criterion) {
                 std::hint::black_box(o.tip_error_norm());
             })
             .x[0]
+        })
+    });
+    g.finish();
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let m3 = gw_scenario::scenario::read(&root.join("scenarios/offshore_6dof.toml"))
+        .unwrap()
+        .compile()
+        .unwrap();
+    let n3 = (m3.opt.duration / m3.opt.dt).round() as u64;
+    let mut g = c.benchmark_group("offshore_6dof");
+    g.sample_size(10);
+    g.bench_function("simulate_60s_no_logging", |b| {
+        b.iter(|| {
+            let mut d = Data::new(&m3).unwrap();
+            for _ in 0..n3 {
+                gw_core::step(&m3, &mut d).unwrap();
+            }
+            d.x[0]
         })
     });
     g.finish();

@@ -240,3 +240,30 @@ fn six_dof_offshore_run_keeps_the_3d_tip_error_small() {
     }
     let _ = signals::outputs;
 }
+
+/// The heave test (14100: 1.5 m heave at 1 m/s on the MRU, 10° luffing, 500 kg hook load) is
+/// compensated by luffing and telescoping together: the luffing angle swings by about
+/// ±asin(1.5 m·cos 10°/L) and the stroke by about ±1.5 m·sin 10° (plus the arc), and the tip
+/// stays within centimetres.
+#[test]
+fn heave_test_uses_luffing_and_telescoping() {
+    let m = quayside_model("14100", |_| {});
+    let mut st = RunStats::new(m.opt.dt * 20.0);
+    run(&m, 20, |d, o| st.update(&m, d, o));
+    let len = m.mech.tip_length(m.initial.stroke);
+    let dth = (1.5 * (10.0 * DEG).cos() / len).asin();
+    let swing = (st.luff[1] - st.luff[0]) / 2.0;
+    assert!(
+        (swing - dth).abs() < 0.1 * dth,
+        "luffing swing {} deg, expected {} deg",
+        swing / DEG,
+        dth / DEG
+    );
+    let stroke_swing = (st.stroke[1] - st.stroke[0]) / 2.0;
+    assert!(
+        stroke_swing > 0.8 * 1.5 * (10.0 * DEG).sin(),
+        "stroke swing {stroke_swing} m"
+    );
+    assert!(st.err_rms() < 0.03, "tip error rms {}", st.err_rms());
+    assert!(st.drive_energy[1] > 0.05 * st.drive_energy[0]);
+}
