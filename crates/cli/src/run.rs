@@ -389,11 +389,59 @@ fn share(s: &RunStats, k: usize) -> f64 {
     }
 }
 
+/// An event value in display units: degrees for angles, bar for pressure, m for the stroke,
+/// m/s² for accelerations, s for the MRU (time invalid).
+fn event_value(sig: gw_core::control::safety::Signal, v: f64) -> f64 {
+    use gw_core::control::safety::Signal;
+    match sig {
+        Signal::Luffing | Signal::Slewing => v.to_degrees(),
+        Signal::SupplyPressure => v / 1e5,
+        _ => v,
+    }
+}
+
+/// Time [s] spent at warning (`level` 0) or alarm (1) per supervised signal, by name.
+fn signal_times(d: &Data, m: &Model, level: usize) -> Value {
+    let sigs = gw_core::control::safety::SIGNALS;
+    Value::Object(
+        sigs.iter()
+            .zip(d.plc.safety.scans.iter())
+            .map(|(s, n)| {
+                (
+                    s.name().to_string(),
+                    json!(r(n[level] as f64 * m.scan_time(), 3)),
+                )
+            })
+            .collect(),
+    )
+}
+
 fn summary_json(m: &Model, d: &Data, s: &RunStats, wall: f64) -> Value {
+    let alarm_events: Vec<Value> = d
+        .plc
+        .safety
+        .events
+        .iter()
+        .map(|e| {
+            json!({
+                "time_s": r(e.time, 3),
+                "signal": e.signal.name(),
+                "level": e.level.name(),
+                "value": r(event_value(e.signal, e.value), 4),
+            })
+        })
+        .collect();
+    let responses: Vec<Value> = d
+        .plc
+        .safety
+        .responses
+        .iter()
+        .map(|e| json!({ "time_s": r(e.time, 3), "action": e.action.name(), "cause": e.cause.name() }))
+        .collect();
     let deg = 180.0 / std::f64::consts::PI;
     let a = &d.audit;
     let w = s.err_w_rms();
-    json!({
+    let mut v = json!({
         "duration_s": m.opt.duration,
         "tip_error_rms_m": r(s.err_rms(), 6),
         "tip_error_max_m": r(s.err_max(), 6),
@@ -425,21 +473,20 @@ fn summary_json(m: &Model, d: &Data, s: &RunStats, wall: f64) -> Value {
         "energy_accumulator_kj": r(a.accumulator / 1e3, 3),
         "energy_losses_kj": r(a.losses / 1e3, 3),
         "energy_cylinder_work_kj": r(a.work / 1e3, 3),
-        "alarm_events": d.plc.safety.events.iter().map(|e| json!({
-            "time_s": r(e.time, 3),
-            "axis": e.axis.name(),
-            "level": format!("{:?}", e.level).to_lowercase(),
-            "value": r(if e.axis == gw_core::control::safety::Axis::Telescoping { e.value } else { e.value * deg }, 4),
-        })).collect::<Vec<_>>(),
-        "warning_time_s": d.plc.safety.scans.iter().map(|s| r(s[0] as f64 * m.scan_time(), 3)).collect::<Vec<_>>(),
-        "alarm_time_s": d.plc.safety.scans.iter().map(|s| r(s[1] as f64 * m.scan_time(), 3)).collect::<Vec<_>>(),
+        "alarm_events": alarm_events,
+        "warning_time_s": signal_times(d, m, 0),
+        "alarm_time_s": signal_times(d, m, 1),
         "solver_steps": d.solver.stats.steps,
         "solver_rhs_evaluations": d.solver.stats.rhs_evals,
         "solver_jacobians": d.solver.stats.jacobians,
         "solver_fallbacks": d.solver.stats.fallbacks,
         "wall_time_s": r(wall, 4),
         "realtime_factor": r(m.opt.duration / wall.max(1e-9), 2),
-    })
+    });
+    // (added after the macro: one more key would exceed its recursion limit)
+    v["responses"] = Value::Array(responses);
+    v["supervisor_mode"] = json!(d.plc.supervisor.mode.name());
+    v
 }
 
 fn summary_text(sc: &Scenario, m: &Model, s: &RunStats, wall: f64) -> String {

@@ -328,6 +328,14 @@ impl Data {
             luff: self.x[sx::THETA],
             tls: self.x[sx::U] + self.tls_encoder_offset,
             slew: self.x[sx::PSI],
+            supply_pressure: match &m.luffing.elements[m.roles.accumulator] {
+                Element::Accumulator(a) => {
+                    a.pressure(self.x[m.luffing.elem_state[m.roles.accumulator]])
+                }
+                // no accumulator role: nothing to supervise
+                _ => f64::INFINITY,
+            },
+            mru_valid: self.mru.is_none() || self.mru_out.1,
         }
     }
 }

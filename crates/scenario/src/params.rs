@@ -2,6 +2,8 @@
 
 use crate::doc::{Doc, FileError};
 use crate::units::Dim;
+use gw_core::control::safety::Action;
+use gw_core::control::supervisor::{Responses, SupervisorParams};
 use gw_core::fluid::Fluid;
 use gw_core::hydraulics::{
     Accumulator, Circuit, Compensator, Cylinder, Edge, EdgeKind, Element, Node, NodeInit,
@@ -48,6 +50,27 @@ pub struct ControllerDefaults {
     pub slew_alarm: [f64; 2],
     /// Warning margins (luffing [rad], telescoping [m], slewing [rad]).
     pub warn_margin: [f64; 3],
+    /// Low-speed zone widths before the working limits (luffing [rad], telescoping [m],
+    /// slewing [rad]).
+    pub zone: [f64; 3],
+    /// Set point allowed at a working limit, fraction of full scale [-].
+    pub creep_fraction: f64,
+    /// Set-point limits (luff, tls, slew) [-].
+    pub max_setpoint: [f64; 3],
+    /// Set-point rate limits (luff, tls, slew) [1/s].
+    pub max_rate: [f64; 3],
+    /// Supply pressure warning threshold [Pa].
+    pub supply_warning: f64,
+    /// Supply pressure alarm threshold [Pa].
+    pub supply_alarm: f64,
+    /// MRU invalid time before the alarm [s].
+    pub mru_timeout: f64,
+    /// Allowable tip accelerations in walkway x, y, z [m/s²].
+    pub tip_acceleration: [f64; 3],
+    /// Tip acceleration warning fraction [-].
+    pub tip_warning_fraction: f64,
+    /// Automatic responses (set points ramp time [s], retract set point [-], stroke [m]).
+    pub supervisor: SupervisorParams,
 }
 
 /// A gangway: everything in a parameter file, in SI.
@@ -202,6 +225,26 @@ pub fn gangway(d: &Doc) -> Result<Gangway, FileError> {
         }
         Ok([v[0], v[1]])
     };
+    let fraction = |key: &str| -> Result<f64, FileError> {
+        let v = d.pos(&format!("{k}.{key}"), Dim::Dimensionless)?;
+        if v > 1.0 {
+            return Err(d.err(
+                &format!("{k}.{key}"),
+                format!("must be a fraction in (0, 1] (0…100 %), got {v}"),
+            ));
+        }
+        Ok(v)
+    };
+    let response = |key: &str| -> Result<Action, FileError> {
+        let key = format!("{k}.{key}");
+        let s = d.str(&key)?;
+        Action::parse(&s).ok_or_else(|| {
+            d.err(
+                &key,
+                format!("unknown response \"{s}\" (expected \"warn\", \"stop\" or \"retract\")"),
+            )
+        })
+    };
     let controller = ControllerDefaults {
         scan_time: d.pos(&format!("{k}.scan_time"), Dim::Time)?,
         latency_scans: d.nonneg(&format!("{k}.output_latency_scans"), Dim::Dimensionless)? as u32,
@@ -235,7 +278,72 @@ pub fn gangway(d: &Doc) -> Result<Gangway, FileError> {
             d.pos(&format!("{k}.telescoping_warning_margin"), Dim::Length)?,
             d.pos(&format!("{k}.slewing_warning_margin"), Dim::Angle)?,
         ],
+        zone: [
+            d.nonneg(&format!("{k}.luffing_low_speed_zone"), Dim::Angle)?,
+            d.nonneg(&format!("{k}.telescoping_low_speed_zone"), Dim::Length)?,
+            d.nonneg(&format!("{k}.slewing_low_speed_zone"), Dim::Angle)?,
+        ],
+        creep_fraction: fraction("creep_fraction")?,
+        max_setpoint: [
+            fraction("luffing_max_setpoint")?,
+            fraction("telescoping_max_setpoint")?,
+            fraction("slewing_max_setpoint")?,
+        ],
+        max_rate: [
+            d.pos(&format!("{k}.luffing_max_rate"), Dim::PerSecond)?,
+            d.pos(&format!("{k}.telescoping_max_rate"), Dim::PerSecond)?,
+            d.pos(&format!("{k}.slewing_max_rate"), Dim::PerSecond)?,
+        ],
+        supply_warning: d.nonneg(&format!("{k}.supply_warning"), Dim::Pressure)?,
+        supply_alarm: d.nonneg(&format!("{k}.supply_alarm"), Dim::Pressure)?,
+        mru_timeout: d.nonneg(&format!("{k}.mru_timeout"), Dim::Time)?,
+        tip_acceleration: {
+            let key = format!("{k}.tip_acceleration_allowable");
+            let v = d.vec(&key, Dim::Acceleration, 3)?;
+            if v.iter().any(|&a| a <= 0.0) {
+                return Err(d.err(&key, "allowable accelerations must be positive"));
+            }
+            [v[0], v[1], v[2]]
+        },
+        tip_warning_fraction: fraction("tip_acceleration_warning_fraction")?,
+        supervisor: SupervisorParams {
+            responses: Responses {
+                position: response("position_response")?,
+                supply: response("supply_response")?,
+                mru: response("mru_response")?,
+                tip_acceleration: response("tip_acceleration_response")?,
+            },
+            stop_time: d.nonneg(&format!("{k}.stop_time"), Dim::Time)?,
+            retract_setpoint: {
+                let key = format!("{k}.retract_setpoint");
+                let v = d.num(&key, Dim::Dimensionless)?;
+                if !(-1.0..0.0).contains(&v) {
+                    return Err(d.err(
+                        &key,
+                        format!("must be negative (retracting) and at least −100 %, got {v}"),
+                    ));
+                }
+                v
+            },
+            retract_stroke: d.num(&format!("{k}.retract_stroke"), Dim::Length)?,
+        },
     };
+    if controller.supply_alarm > controller.supply_warning {
+        return Err(d.err(
+            &format!("{k}.supply_alarm"),
+            "the alarm threshold must not be above the warning threshold (supply_warning)",
+        ));
+    }
+    let rs = controller.supervisor.retract_stroke;
+    if rs <= controller.tls_limits[0] || rs >= controller.tls_limits[1] {
+        return Err(d.err(
+            &format!("{k}.retract_stroke"),
+            format!(
+                "{rs} m must lie inside the telescoping working limits {:?} m",
+                controller.tls_limits
+            ),
+        ));
+    }
     let ambient = Ambient {
         oil_temperature: d.num("ambient.oil_temperature", Dim::Temperature)?,
         air_temperature: d.num("ambient.air_temperature", Dim::Temperature)?,

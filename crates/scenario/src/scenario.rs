@@ -811,6 +811,11 @@ pub fn compile(sc: &Scenario, gw: &Gangway) -> Result<Model, Error> {
         luff_limits: c.luff_limits,
         tls_limits: c.tls_limits,
         slew_limits: c.slew_limits,
+        zone: c.zone,
+        creep_fraction: c.creep_fraction,
+        max_setpoint: c.max_setpoint,
+        max_rate: c.max_rate,
+        supervisor: c.supervisor,
         gangway_mode: sc.gangway_mode,
         safety: gw_core::control::safety::SafetyLimits {
             luff: if sc.gangway_mode == 2 {
@@ -821,6 +826,11 @@ pub fn compile(sc: &Scenario, gw: &Gangway) -> Result<Model, Error> {
             tls: c.tls_alarm,
             slew: c.slew_alarm,
             warn_margin: c.warn_margin,
+            supply_warning: c.supply_warning,
+            supply_alarm: c.supply_alarm,
+            mru_timeout: c.mru_timeout,
+            tip_acceleration: c.tip_acceleration,
+            tip_warning_fraction: c.tip_warning_fraction,
         },
     };
     let model = Model {

@@ -440,6 +440,43 @@ fn controller_keys_override_the_parameter_file() {
 }
 
 #[test]
+fn envelope_and_response_keys_from_the_controller_table() {
+    use gw_core::control::safety::Action;
+    // defaults of the parameter file
+    let m = scenario_of(SHORT).unwrap().compile().unwrap();
+    let r = m.plc.supervisor.responses;
+    assert_eq!(
+        (r.position, r.supply, r.mru, r.tip_acceleration),
+        (Action::Stop, Action::Stop, Action::Stop, Action::Warn)
+    );
+    assert_eq!(m.plc.safety.supply_alarm, 155e5);
+    assert!((m.plc.zone[0] - 2.5f64.to_radians()).abs() < 1e-15);
+    assert_eq!(m.plc.zone[1], 1.0);
+    assert_eq!(m.plc.safety.tip_acceleration, [0.359, 1.105, 1.284]);
+    // scenario overrides reach the new keys
+    let sc = scenario_of(&format!(
+        "{SHORT}[controller]\nposition_response = \"retract\"\nsupply_alarm = {{ value = 140, unit = \"bar\" }}\ntelescoping_max_rate = 5\n"
+    ))
+    .unwrap();
+    let m = sc.compile().unwrap();
+    assert_eq!(m.plc.supervisor.responses.position, Action::Retract);
+    assert_eq!(m.plc.safety.supply_alarm, 140e5);
+    assert_eq!(m.plc.max_rate[1], 5.0);
+    // an unknown response names the key and the choices
+    let sc = scenario_of(&format!("{SHORT}[controller]\nmru_response = \"halt\"\n")).unwrap();
+    let e = file_err(sc.compile().unwrap_err());
+    assert_eq!(e.key, "controller.mru_response", "{e}");
+    assert!(e.message.contains("\"stop\""), "{e}");
+    // alarm above warning is refused
+    let sc = scenario_of(&format!(
+        "{SHORT}[controller]\nsupply_alarm = {{ value = 200, unit = \"bar\" }}\n"
+    ))
+    .unwrap();
+    let e = file_err(sc.compile().unwrap_err());
+    assert_eq!(e.key, "controller.supply_alarm", "{e}");
+}
+
+#[test]
 fn override_errors_name_the_scenario_file_and_line() {
     // a key the parameter file does not have
     let sc = scenario_of(&format!(

@@ -578,13 +578,14 @@ fn amc_off_tip_follows_the_rigid_body_transform_in_six_dof() {
 
 /// Alarm limits of App. A table 11: a luffing test pushed to ±19.5° raises a luffing warning
 /// 1° before the ±18° limit and an alarm beyond it, each logged with its time; 13100 (±9°)
-/// raises no luffing event.
+/// raises no luffing event. (All responses set to `warn`: this is about the levels, not the
+/// automatic stop.)
 #[test]
 fn luffing_alarm_limits_warn_then_alarm() {
-    use gw_core::control::safety::{Axis, Level};
+    use gw_core::control::safety::{Level, Signal};
     use gw_core::motion::{Excitation, Sine};
     let events = |amp_deg: f64| {
-        let m = quayside_model("13100", |sc| {
+        let mut m = quayside_model("13100", |sc| {
             sc.duration = 30.0;
             sc.excitation = Excitation::Sines {
                 sines: vec![Sine {
@@ -596,12 +597,13 @@ fn luffing_alarm_limits_warn_then_alarm() {
                 ramp: None,
             };
         });
+        m.plc.supervisor.responses = Default::default();
         let d = run(&m, 1000, |_, _| {});
         d.plc
             .safety
             .events
             .into_iter()
-            .filter(|e| e.axis == Axis::Luffing)
+            .filter(|e| e.signal == Signal::Luffing)
             .collect::<Vec<_>>()
     };
     let ev = events(19.5);

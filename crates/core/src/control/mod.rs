@@ -17,10 +17,22 @@
 //!    (replacing eq. 8.16-8.19), telescoping and slewing as a fraction of full speed; feedback
 //!    set point = total − feed-forward; total saturated at ±100 %.
 //!
+//! 6. working envelope per axis (`envelope`): set-point limit, low-speed zones before the
+//!    working limits, rate limit, zero at the limits;
+//! 7. supervision (`safety`, `supervisor`): alarm levels of the joints, the supply pressure and
+//!    the MRU status (and the tip accelerations the plant reports), and the automatic
+//!    responses (warn, stop, retract).
+//!
 //! The reference point is locked when AMC switches on (App. B "FixAmcRef").
 
+pub mod envelope;
 pub mod pid;
 pub mod safety;
+pub mod supervisor;
+
+/// Tolerance on comparisons of scan times [s]: they are sums of a fixed period, and 1 ns
+/// absorbs their rounding while being far below any period.
+pub(crate) const TIME_EPS: f64 = 1e-9;
 
 use crate::mechanics::{rot_y, rot_z, MechParams};
 use crate::motion::Pose;
@@ -112,6 +124,17 @@ pub struct PlcParams {
     pub tls_limits: [f64; 2],
     /// Slewing working limits [rad].
     pub slew_limits: [f64; 2],
+    /// Low-speed zone widths before the working limits: luffing [rad], telescoping [m],
+    /// slewing [rad] (thesis fig. 1.10).
+    pub zone: [f64; 3],
+    /// Set-point magnitude allowed at a working limit, fraction of full scale [-].
+    pub creep_fraction: f64,
+    /// Largest set-point magnitudes (luff, tls, slew) [-] (1 = 100 %).
+    pub max_setpoint: [f64; 3],
+    /// Largest set-point rates (luff, tls, slew) [1/s].
+    pub max_rate: [f64; 3],
+    /// Automatic responses to alarms.
+    pub supervisor: supervisor::SupervisorParams,
     /// Gangway mode for the log (1 PTM, 2 CHM).
     pub gangway_mode: u8,
     /// Alarm limits (App. A table 11) and warning margins.
@@ -131,6 +154,11 @@ pub struct PlcInputs {
     pub tls: f64,
     /// Slewing angle from the slew encoder [rad].
     pub slew: f64,
+    /// Supply (accumulator) pressure of the luffing circuit [Pa] (gauge).
+    pub supply_pressure: f64,
+    /// MRU status (true = valid). While invalid the MRU holds its last output
+    /// (`sensors::MruState::sample`), so `mru` is the last valid pose.
+    pub mru_valid: bool,
 }
 
 /// Set points [-], ±1 = ±100 %.
@@ -171,8 +199,10 @@ pub struct PlcLog {
     pub ffwd: SetPoints,
     /// Feedback set points.
     pub fbck: SetPoints,
-    /// Total (saturated) set points.
+    /// Total set points sent out (after the working envelope and the supervisor).
     pub total: SetPoints,
+    /// Supervisor mode as a number ([`supervisor::Mode::code`]: 0 normal … 4 retracted).
+    pub supervisor_mode: u8,
 }
 
 /// PLC memory.
@@ -182,8 +212,13 @@ pub struct PlcState {
     pub ref_point: Option<[f64; 3]>,
     /// PID memories (luff, tls, slew).
     pub pid: [PidState; 3],
-    /// Saturation sign of the last scan per axis (luff, tls, slew).
+    /// Clipping sign of the last scan per axis (luff, tls, slew): the working envelope and the
+    /// limits (for the PID anti-windup).
     pub last_sat: [f64; 3],
+    /// Set points sent out at the last scan (for the rate limit and the stop ramp).
+    pub last_out: SetPoints,
+    /// Supervisor memory.
+    pub supervisor: supervisor::SupervisorState,
     /// Variables of the last scan.
     pub log: PlcLog,
     /// Alarm levels and events.
@@ -211,7 +246,39 @@ pub fn scan(
         st.ref_point = Some([tip_g.x, tip_g.y, tip_g.z]);
         st.slew_lock = inp.slew;
     }
-    let amc = p.amc_enabled && st.ref_point.is_some();
+    // supervision: levels of this scan, then the responses to new alarms (the tip
+    // acceleration levels come from the plant side between scans)
+    if st.ref_point.is_some() {
+        p.safety.check(
+            &mut st.safety,
+            inp.t,
+            inp.luff,
+            inp.tls,
+            inp.slew - st.slew_lock,
+        );
+        p.safety
+            .check_supply(&mut st.safety, inp.t, inp.supply_pressure);
+        p.safety.check_mru(&mut st.safety, inp.t, inp.mru_valid);
+        st.safety.tally();
+    }
+    let new_alarms = st.safety.take_new_alarms();
+    if st.ref_point.is_some() {
+        let last = st.last_out;
+        let started = p.supervisor.respond(
+            &mut st.supervisor,
+            &mut st.safety,
+            inp.t,
+            &new_alarms,
+            [last.luff, last.tls, last.slew],
+        );
+        if started {
+            st.pid = Default::default();
+            st.last_sat = [0.0; 3];
+        }
+    }
+    let forced = p.supervisor.setpoints(&mut st.supervisor, inp.t, inp.tls);
+
+    let amc = p.amc_enabled && st.ref_point.is_some() && forced.is_none();
     let eps = st
         .ref_point
         .map(|r| tip_g - Vector3::from(r))
@@ -232,6 +299,7 @@ pub fn scan(
         err_walkway: [e_w.x, e_w.y, e_w.z],
         vel_walkway: [v_w.x, v_w.y, v_w.z],
         cyl_length: geo.k,
+        supervisor_mode: st.supervisor.mode.code(),
         ..Default::default()
     };
     let theta_req = inp.luff - e_w.z / len;
@@ -265,38 +333,33 @@ pub fn scan(
             out.slew = log.ffwd.slew + log.fbck.slew;
         }
     }
-    let sat = |v: f64| {
-        if v > 1.0 {
-            1.0
-        } else if v < -1.0 {
-            -1.0
-        } else {
-            0.0
-        }
-    };
-    st.last_sat = [sat(out.luff), sat(out.tls), sat(out.slew)];
-    out.luff = limit(out.luff.clamp(-1.0, 1.0), inp.luff, p.luff_limits);
-    out.tls = limit(out.tls.clamp(-1.0, 1.0), inp.tls, p.tls_limits);
-    out.slew = limit(out.slew.clamp(-1.0, 1.0), inp.slew, p.slew_limits);
-    log.total = out;
-    if st.ref_point.is_some() {
-        p.safety.check(
-            &mut st.safety,
-            inp.t,
-            inp.luff,
-            inp.tls,
-            inp.slew - st.slew_lock,
-        );
+    if let Some(f) = forced {
+        out = SetPoints {
+            luff: f[0],
+            tls: f[1],
+            slew: f[2],
+        };
     }
+    // working envelope per axis; what it clips is the saturation the anti-windup sees
+    let axis = |k: usize, lim: [f64; 2]| envelope::AxisEnvelope {
+        limits: lim,
+        zone: p.zone[k],
+        creep_fraction: p.creep_fraction,
+        max_setpoint: p.max_setpoint[k],
+        max_rate: p.max_rate[k],
+    };
+    let prev = st.last_out;
+    let sl = axis(0, p.luff_limits).shape(out.luff, inp.luff, prev.luff, dt_scan);
+    let stl = axis(1, p.tls_limits).shape(out.tls, inp.tls, prev.tls, dt_scan);
+    let ss = axis(2, p.slew_limits).shape(out.slew, inp.slew, prev.slew, dt_scan);
+    st.last_sat = [sl.clipped, stl.clipped, ss.clipped];
+    out = SetPoints {
+        luff: sl.u,
+        tls: stl.u,
+        slew: ss.u,
+    };
+    st.last_out = out;
+    log.total = out;
     st.log = log;
     out
-}
-
-/// Zeroes a set point that would drive `pos` further beyond its working limits.
-fn limit(u: f64, pos: f64, lim: [f64; 2]) -> f64 {
-    if (pos >= lim[1] && u > 0.0) || (pos <= lim[0] && u < 0.0) {
-        0.0
-    } else {
-        u
-    }
 }
