@@ -15,6 +15,12 @@
 
 use serde::{Deserialize, Serialize};
 
+/// `v` limited to [lo, hi] without `f64::clamp`'s panic on lo > hi or NaN bounds (a NaN
+/// bound leaves that side open; lo > hi returns hi).
+fn bound(v: f64, lo: f64, hi: f64) -> f64 {
+    v.max(lo).min(hi)
+}
+
 /// Envelope parameters of one axis (units of the axis position: rad or m).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct AxisEnvelope {
@@ -65,15 +71,22 @@ impl AxisEnvelope {
 
     /// Shapes the demand `u` [-] at position `pos` [rad or m], given the last output `u_prev`
     /// [-] and the scan period `dt` [s].
+    /// A demand that is not a finite number stops the axis (output 0).
     pub fn shape(&self, u: f64, pos: f64, u_prev: f64, dt: f64) -> Shaped {
+        if !u.is_finite() {
+            return Shaped {
+                u: 0.0,
+                clipped: 0.0,
+            };
+        }
         let cap = self.max_setpoint.min(self.zone_cap(pos, u));
-        let mut v = u.clamp(-cap, cap);
+        let mut v = bound(u, -cap, cap);
         let step = self.max_rate * dt;
-        v = v.clamp(u_prev - step, u_prev + step);
+        v = bound(v, u_prev - step, u_prev + step);
         // the envelope again in the direction the rate limit left: it overrides the rate
         // limit, and is zero at or beyond the working limit (hard stop)
         let cap = self.max_setpoint.min(self.zone_cap(pos, v));
-        v = v.clamp(-cap, cap);
+        v = bound(v, -cap, cap);
         let clipped = if v == u { 0.0 } else { (u - v).signum() };
         Shaped { u: v, clipped }
     }
@@ -150,6 +163,20 @@ mod tests {
         };
         let s = lim.shape(-1.3, 5.0, -0.7, dt);
         assert_eq!((s.u, s.clipped), (-0.7, -1.0));
+    }
+
+    #[test]
+    fn bad_numbers_do_not_panic() {
+        let e = tls();
+        assert_eq!(e.shape(f64::NAN, 5.0, f64::NAN, 0.023).u, 0.0);
+        assert_eq!(e.shape(f64::INFINITY, 5.0, 0.0, 0.023).u, 0.0);
+        let s = e.shape(0.5, 5.0, f64::NAN, 0.023);
+        assert_eq!(s.u, 0.5);
+        let neg = AxisEnvelope {
+            max_setpoint: -1.0,
+            ..e
+        };
+        assert!(neg.shape(0.5, 5.0, 0.0, 0.023).u.is_finite());
     }
 
     #[test]

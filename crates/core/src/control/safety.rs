@@ -390,6 +390,13 @@ pub(crate) mod tests {
     }
 
     #[test]
+    fn signal_indices_follow_the_signal_list() {
+        for (i, s) in SIGNALS.iter().enumerate() {
+            assert_eq!(s.index(), i, "{}", s.name());
+        }
+    }
+
+    #[test]
     fn supply_pressure_warning_alarm_recovery() {
         let lim = limits();
         let mut st = SafetyState::default();
