@@ -302,6 +302,15 @@ pub fn visit(
         b(log.amc_active && !d.settling),
     );
     s(
+        "Supervisor mode",
+        "supervisor_mode",
+        "-",
+        "-",
+        1.0,
+        "PLC supervisor: 0 normal, 1 stopping, 2 stopped, 3 retracting, 4 retracted",
+        log.supervisor_mode as f64,
+    );
+    s(
         "Tls length",
         "tls_length",
         "m",
