@@ -498,6 +498,14 @@ impl Data {
             luff: self.x[sx::THETA],
             tls: self.x[sx::U] + self.tls_encoder_offset,
             slew: self.x[sx::PSI],
+            supply_pressure: match &m.luffing.elements[m.roles.accumulator] {
+                Element::Accumulator(a) => {
+                    a.pressure(self.x[m.luffing.elem_state[m.roles.accumulator]])
+                }
+                // no accumulator role: nothing to supervise
+                _ => f64::INFINITY,
+            },
+            mru_valid: self.mru.is_none() || self.mru_out.1,
         }
     }
 }
@@ -511,6 +519,16 @@ pub fn step_begin(m: &Model, d: &mut Data) {
     if d.step.is_multiple_of(m.plc.scan_steps as u64) {
         let inp = d.plc_inputs(m);
         let sp = control::scan(&m.plc, &m.mech, &inp, &mut d.plc, m.scan_time());
+        // the tip acceleration check of App. A table 10 (plant side: the PLC cannot measure
+        // it), at the scan rate, from the exact tip kinematics; an alarm reaches the
+        // supervisor at the next scan
+        if d.plc.ref_point.is_some() {
+            d.eval_aux(m, false);
+            let a = crate::tip::tip_motion(m, d.time, &d.x, &d.dx).acc_walkway;
+            m.plc
+                .safety
+                .check_tip_acceleration(&mut d.plc.safety, d.time, a);
+        }
         d.pending.push(sp);
         if d.pending.len() > m.plc.latency_scans as usize {
             d.applied = d.pending.remove(0);
