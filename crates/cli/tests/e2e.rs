@@ -353,20 +353,21 @@ quayside_tests! {
 }
 
 #[test]
-fn tests_command_lists_the_twelve_2d_tests() {
+fn tests_command_lists_the_whole_catalogue() {
     let o = gangway(&["tests"]);
     assert_ok(&o, "gangway tests");
     let text = stdout(&o);
     let ids: Vec<&str> = text
         .lines()
         .filter_map(|l| l.split_whitespace().next())
-        .filter(|w| w.len() == 5 && w.bytes().all(|b| b.is_ascii_digit()) && !w.starts_with("12"))
+        .filter(|w| w.len() == 5 && w.bytes().all(|b| b.is_ascii_digit()))
         .collect();
     assert_eq!(
         ids,
         [
             "11025", "11050", "11075", "11100", "21025", "21050", "21075", "21100", "13025",
-            "13050", "13075", "13100"
+            "13050", "13075", "13100", "12025", "12050", "12075", "12100", "14025", "14050",
+            "14075", "14100"
         ]
     );
     for id in ids {
@@ -623,7 +624,8 @@ fn malformed_test_ids_are_refused() {
         ("33100", "mode"),
         ("03100", "mode"),
         ("23100", "crane hook"),
-        ("14100", "actuator"),
+        ("15100", "actuator"),
+        ("24100", "heave"),
         ("abc", "5 digits"),
         ("1310", "5 digits"),
         ("131000", "5 digits"),

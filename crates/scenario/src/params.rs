@@ -38,7 +38,7 @@ pub struct ControllerDefaults {
     pub luff_limits: [f64; 2],
     /// Telescoping working limits [m].
     pub tls_limits: [f64; 2],
-    /// Slewing working limits [rad].
+    /// Slewing working limits relative to the slew angle at the reference lock [rad].
     pub slew_limits: [f64; 2],
     /// Luffing alarm limits in personnel transfer mode [rad].
     pub luff_alarm_ptm: [f64; 2],

@@ -122,7 +122,7 @@ pub struct PlcParams {
     pub luff_limits: [f64; 2],
     /// Telescoping working limits [m].
     pub tls_limits: [f64; 2],
-    /// Slewing working limits [rad].
+    /// Slewing working limits relative to the slew angle at the reference lock [rad].
     pub slew_limits: [f64; 2],
     /// Low-speed zone widths before the working limits: luffing [rad], telescoping [m],
     /// slewing [rad] (thesis fig. 1.10).
@@ -351,7 +351,8 @@ pub fn scan(
     let prev = st.last_out;
     let sl = axis(0, p.luff_limits).shape(out.luff, inp.luff, prev.luff, dt_scan);
     let stl = axis(1, p.tls_limits).shape(out.tls, inp.tls, prev.tls, dt_scan);
-    let ss = axis(2, p.slew_limits).shape(out.slew, inp.slew, prev.slew, dt_scan);
+    // slewing: the working range is about the over-side position where the reference locked
+    let ss = axis(2, p.slew_limits).shape(out.slew, inp.slew - st.slew_lock, prev.slew, dt_scan);
     st.last_sat = [sl.clipped, stl.clipped, ss.clipped];
     out = SetPoints {
         luff: sl.u,

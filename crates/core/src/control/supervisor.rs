@@ -118,10 +118,12 @@ impl SupervisorParams {
         let mut started = false;
         for &s in new_alarms {
             let a = self.responses.for_signal(s);
-            log.log_response(t, a, s);
+            // `warn` is the alarm event itself: only actions are logged as responses (a
+            // chattering warn-only signal would otherwise flood the response log)
             if a == Action::Warn {
                 continue;
             }
+            log.log_response(t, a, s);
             if st.mode == Mode::Normal {
                 st.mode = Mode::Stopping;
                 st.stop_start = t;
@@ -184,7 +186,7 @@ mod tests {
     }
 
     #[test]
-    fn warn_only_logs() {
+    fn warn_does_not_act() {
         let p = params();
         let mut st = SupervisorState::default();
         let mut log = SafetyState::default();
@@ -198,9 +200,7 @@ mod tests {
         assert!(!started);
         assert_eq!(st.mode, Mode::Normal);
         assert_eq!(p.setpoints(&mut st, 3.0, 5.0), None);
-        assert_eq!(log.responses.len(), 1);
-        assert_eq!(log.responses[0].action, Action::Warn);
-        assert_eq!(log.responses[0].cause, Signal::TipAccelerationZ);
+        assert!(log.responses.is_empty());
     }
 
     #[test]
