@@ -194,8 +194,12 @@ fn spec(id: &str) -> Spec {
     let (amplitude, duration) = match actuator {
         // App. A table 3: telescoping amplitude 2, 2, 2, 3 m; 640, 320, 210, 240 s
         1 => ([2.0, 2.0, 2.0, 3.0][k], [640.0, 320.0, 210.0, 240.0][k]),
+        // App. A table 4: slewing amplitude 6°; 640, 320, 210, 160 s
+        2 => ([6.0; 4][k], [640.0, 320.0, 210.0, 160.0][k]),
         // App. A table 5: luffing amplitude 6, 6, 9, 9°; 320, 160, 160, 41 s
         3 => ([6.0, 6.0, 9.0, 9.0][k], [320.0, 160.0, 160.0, 41.0][k]),
+        // heave test (docs/model.md): 1.5 m; durations as slewing
+        4 => ([1.5; 4][k], [640.0, 320.0, 210.0, 160.0][k]),
         _ => unreachable!(),
     };
     Spec {

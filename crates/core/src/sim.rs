@@ -541,8 +541,20 @@ pub fn step_begin(m: &Model, d: &mut Data) {
 /// Second half of a step: the drives' brakes follow the applied set points (as the PLC or an
 /// external caller left them), then the plant is integrated from t to t + dt.
 pub fn step_end(m: &Model, d: &mut Data) -> Result<()> {
-    // holding brakes: released while the set point is non-zero, applied (anchored where the
-    // output is) once it has been zero for the brake's apply delay
+    update_brakes(m, d);
+    let inp = d.plant_inputs();
+    if inp != d.last_inputs {
+        d.solver.inputs_changed = true;
+        d.last_inputs = inp;
+    }
+    d.integrate(m, inp)
+}
+
+/// The holding brakes of the hydraulic drives follow the applied set points: released while a
+/// set point is non-zero, applied (anchored where the output is) once it has been zero for the
+/// brake's apply delay. Part of [`step_end`]; public for callers that integrate the plant
+/// themselves (the reference-integrator test).
+pub fn update_brakes(m: &Model, d: &mut Data) {
     let dt = m.opt.dt;
     for (k, (dr, sp, pos, anchor)) in [
         (&m.tls_hyd, d.applied.tls, d.x[sx::U], &mut d.tls_brake),
@@ -562,12 +574,6 @@ pub fn step_end(m: &Model, d: &mut Data) -> Result<()> {
             }
         }
     }
-    let inp = d.plant_inputs();
-    if inp != d.last_inputs {
-        d.solver.inputs_changed = true;
-        d.last_inputs = inp;
-    }
-    d.integrate(m, inp)
 }
 
 /// One full step.

@@ -1,7 +1,7 @@
 //! The fixed-step BDF2 integrator against a tight-tolerance adaptive reference (diffsol's
 //! variable-order BDF, rtol 1e-9), on the full 13100 model including the PLC: the reference
 //! integrates the same plant between the same 1 ms input updates (PLC scans every 23 steps,
-//! drive delay 77 steps), so only the integration differs. Shows the error at the default
+//! brakes), so only the integration differs. Shows the error at the default
 //! 1 ms step and its convergence as the step shrinks (docs/integration.md).
 
 use diffsol::{
@@ -106,6 +106,7 @@ fn reference() -> Vec<f64> {
     for k in 0..steps {
         d.x.copy_from_slice(&solver.state().y.clone_as_vec());
         gw_core::step_begin(&m, &mut d);
+        gw_core::sim::update_brakes(&m, &mut d);
         let now = d.plant_inputs();
         if now != last {
             inputs.set(now);

@@ -163,8 +163,17 @@ fn telescoping_alarm_retracts_to_the_storage_stroke_and_holds() {
         .filter(|s| s.2 == Mode::Retracting.code())
         .collect();
     assert!(retracting.len() > 10);
+    // on average at the retract speed (the hydraulic winch: its valve passes 1 % over the rated
+    // flow, and the meter-out compensators let an overrunning load run up to 5 % faster); the
+    // drum/rope mode rings briefly at the start
+    let (a, b) = (retracting[0], retracting[retracting.len() - 1]);
+    let v_mean = (b.1 - a.1) / (b.0 - a.0);
+    assert!(
+        v_mean > -v_retract * 1.07 && v_mean < -v_retract * 0.8,
+        "retracting at {v_mean} m/s on average"
+    );
     for w in retracting.windows(2) {
         let v = (w[1].1 - w[0].1) / (w[1].0 - w[0].0);
-        assert!(v > -v_retract * 1.05, "retracting at {v} m/s");
+        assert!(v > -v_retract * 1.5, "retracting at {v} m/s");
     }
 }
