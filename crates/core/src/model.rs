@@ -95,14 +95,15 @@ impl Brake {
 /// Roles of the nodes and elements of a drive circuit (for the log and the start state).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct DriveRoles {
-    /// Pump outlet / supply node.
+    /// Supply node: the pump outlet, or a fixed-pressure supply boundary (ideal pressure-
+    /// compensated pump).
     pub supply: usize,
     /// Motor port A node (pressurised for positive motion: extend, slew counter-clockwise).
     pub port_a: usize,
     /// Motor port B node.
     pub port_b: usize,
-    /// Pump element.
-    pub pump: usize,
+    /// Pump element, if the circuit has one (else the supply is a fixed-pressure boundary).
+    pub pump: Option<usize>,
     /// Accumulator element on the supply, if any.
     pub accumulator: Option<usize>,
     /// Proportional valve element.

@@ -194,7 +194,9 @@ pub fn outputs(m: &Model, d: &mut Data) -> Outputs {
     for (ci, (cc, hh)) in d.circuit_results(m).enumerate() {
         o.tank_outflow += hh.tank_outflow;
         o.p_work += hh.work_power;
-        let mut src = 0.0;
+        // an ideal pressure supply (fixed-pressure boundary) counts as a pump
+        o.p_pumps += hh.boundary_power;
+        let mut src = hh.boundary_power;
         for (f, e) in hh.elem.iter().zip(&cc.elements) {
             o.p_loss += f.loss;
             src += f.source;

@@ -1,36 +1,43 @@
+//! Timing of the 13100 simulation loop with the drives' models switched (diagnostic).
 fn main() {
     let sc = gw_scenario::quayside::scenario(&std::env::args().nth(1).unwrap_or("13100".into()))
         .unwrap();
     let full = sc.compile().unwrap();
-    let mut simple = full.clone();
-    simple.tls_hyd = None;
-    simple.slew_hyd = None;
-    simple.active[0] = false;
-    let simple = simple.compile().unwrap();
-    for (name, m) in [("simple", &simple), ("full", &full)] {
+    let variant = |tls: bool, slew: bool| {
+        let mut m = full.clone();
+        if !tls {
+            m.tls_hyd = None;
+        }
+        if !slew {
+            m.slew_hyd = None;
+            m.active[0] = false;
+        }
+        m.compile().unwrap()
+    };
+    for (name, m) in [
+        ("simple", variant(false, false)),
+        ("tls only", variant(true, false)),
+        ("slew only", variant(false, true)),
+        ("full", variant(true, true)),
+    ] {
         let n = (m.opt.duration / m.opt.dt).round() as u64;
         let mut best = f64::MAX;
-        for _ in 0..3 {
-            let mut d = gw_core::data::Data::new(m).unwrap();
+        let mut stats = Default::default();
+        for _ in 0..7 {
+            let mut d = gw_core::data::Data::new(&m).unwrap();
             let t0 = std::time::Instant::now();
             for _ in 0..n {
-                gw_core::step(m, &mut d).unwrap();
+                gw_core::step(&m, &mut d).unwrap();
             }
             best = best.min(t0.elapsed().as_secs_f64());
-            if best == t0.elapsed().as_secs_f64() {}
-            println!(
-                "{name}: n_states {} rhs {} jac {} iters {}",
-                m.n_states,
-                d.solver.stats.rhs_evals,
-                d.solver.stats.jacobians,
-                d.solver.stats.newton_iters
-            );
+            stats = d.solver.stats;
         }
         println!(
-            "{name}: {:.3} s for {} steps ({:.2} us/step)",
+            "{name:10}: {:.3} s ({:.2} us/step), n {} {:?}",
             best,
-            n,
-            best / n as f64 * 1e6
+            best / n as f64 * 1e6,
+            m.n_states,
+            stats
         );
     }
 }

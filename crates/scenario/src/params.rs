@@ -496,7 +496,7 @@ fn netlist(d: &Doc, k: &str, kind: CircuitKind) -> Result<Circuit, FileError> {
                     a: node(&format!("{ek}.from"))?,
                     b: node(&format!("{ek}.to"))?,
                     area_max: area(&ek, "nominal_flow", "nominal_pressure_drop")?,
-                    area_leak: 1e-12,
+                    area_leak: 0.0, // poppet seats are leak-free when closed (and a closed valve then costs no orifice evaluation)
                     p_set: d.nonneg(&format!("{ek}.{set}"), Dim::Pressure)?,
                     p_reg: d.pos(&format!("{ek}.{reg}"), Dim::Pressure)?,
                 };
@@ -716,7 +716,6 @@ pub fn drive_circuit(
 ) -> Result<(Circuit, DriveRoles), FileError> {
     let circ = netlist(d, k, kind)?;
     let motor = one(d, k, &circ, "motor", &|e| matches!(e, Element::Motor(_)))?;
-    let pump = one(d, k, &circ, "pump", &|e| matches!(e, Element::Pump(_)))?;
     let valve = one(d, k, &circ, "valve43", &|e| matches!(e, Element::Valve(_)))?;
     if circ
         .elements
@@ -728,27 +727,48 @@ pub fn drive_circuit(
             format!("the {} circuit drives a motor, not a cylinder", circ.name),
         ));
     }
-    let accs: Vec<usize> = (0..circ.elements.len())
-        .filter(|&i| matches!(circ.elements[i], Element::Accumulator(_)))
-        .collect();
+    let count = |pred: &dyn Fn(&Element) -> bool| -> Vec<usize> {
+        (0..circ.elements.len())
+            .filter(|&i| pred(&circ.elements[i]))
+            .collect()
+    };
+    let accs = count(&|e| matches!(e, Element::Accumulator(_)));
     if accs.len() > 1 {
         return Err(d.err(
             &format!("{k}.elements"),
             "at most one accumulator element (use its count)",
         ));
     }
+    let pumps = count(&|e| matches!(e, Element::Pump(_)));
+    if pumps.len() > 1 {
+        return Err(d.err(&format!("{k}.elements"), "at most one pump element"));
+    }
     let (port_a, port_b) = match &circ.elements[motor] {
         Element::Motor(m) => (m.a, m.b),
         _ => unreachable!(),
     };
-    let supply = pump_out(&circ, pump);
+    // the supply: the pump outlet, or (no pump) the valve's P port, which must then be a
+    // fixed-pressure boundary node (an ideal pressure-compensated supply)
+    let supply = match pumps.first() {
+        Some(&p) => pump_out(&circ, p),
+        None => {
+            let p = valve_inlet(&circ, valve, usize::MAX);
+            if p == usize::MAX || circ.nodes[p].fixed_pressure.is_none() {
+                return Err(d.err(
+                    &format!("{k}.elements"),
+                    format!("the {} circuit needs a pump, or a valve whose p port is a fixed-pressure node (tank = true, pressure = the supply pressure)", circ.name),
+                ));
+            }
+            p
+        }
+    };
     Ok((
         circ,
         DriveRoles {
             supply,
             port_a,
             port_b,
-            pump,
+            pump: pumps.first().copied(),
             accumulator: accs.first().copied(),
             valve,
             motor,

@@ -176,6 +176,9 @@ pub struct HydScratch {
     pub elem: Vec<ElemFlow>,
     /// Net mass flow out of boundary (tank) nodes into the circuit [kg/s].
     pub tank_outflow: f64,
+    /// Power the boundary nodes deliver to the circuit, `Σ ṁ_out·h(p)` [W] (an ideal pressure
+    /// supply at a fixed pressure; a vented tank at 0 bar delivers none). Only when auditing.
+    pub boundary_power: f64,
     /// Whether the boundary nodes' pressure, density and bulk modulus are filled in.
     pub boundaries_ready: bool,
     /// Mechanical power the fluid delivers to the actuators [W]: Σ p·dV/dt of moving chambers
@@ -235,6 +238,7 @@ impl Circuit {
             mdot_net: vec![0.0; n],
             elem: vec![ElemFlow::default(); self.elements.len()],
             tank_outflow: 0.0,
+            boundary_power: 0.0,
             work_power: 0.0,
             boundaries_ready: false,
         }
@@ -435,13 +439,19 @@ impl Circuit {
             s.elem[ei] = f;
         }
         s.tank_outflow = 0.0;
+        s.boundary_power = 0.0;
         for i in 0..self.nodes.len() {
             match self.node_state[i] {
                 Some(k) => {
                     dx[k] =
                         s.beta[i] / (s.rho[i] * s.vol[i]) * (s.mdot_net[i] - s.rho[i] * s.dvol[i]);
                 }
-                None => s.tank_outflow -= s.mdot_net[i],
+                None => {
+                    s.tank_outflow -= s.mdot_net[i];
+                    if audit {
+                        s.boundary_power -= s.mdot_net[i] * self.fluid.enthalpy(s.p[i]);
+                    }
+                }
             }
         }
     }
