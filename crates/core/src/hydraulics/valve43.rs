@@ -37,8 +37,8 @@ pub struct Edge {
 /// pressure-compensated flow control: the flow through the edge is then `q(set point)` at
 /// `p_c` whatever the load, in both the meter-in (motoring) and the meter-out (overrunning)
 /// sense. Folding the pair into one element removes the tiny intermediate volume, whose
-/// >100 Hz pressure dynamics the model does not need (`docs/model.md` §Telescoping and slewing
-/// drives).
+/// pressure dynamics (above 100 Hz) the model does not need (`docs/model.md` §Telescoping and
+/// slewing drives).
 #[inline]
 pub fn compensated_dp(dp: f64, p_c: f64) -> f64 {
     let r = dp / p_c;
