@@ -124,6 +124,36 @@ pub fn standard_views() -> Vec<View> {
                     "length [{unit}]",
                     traces(&["Luff cyl length"]),
                 ),
+                Panel::new(
+                    "Slewing angle",
+                    "angle [{unit}]",
+                    vec![
+                        Trace::new("Slew angle"),
+                        Trace::new("SA comp req").with_label("SA comp req (PLC) [{unit}]"),
+                    ],
+                ),
+            ],
+        ),
+        View::new(
+            "drives",
+            "Telescoping and slewing drives",
+            vec![
+                Panel::new(
+                    "Telescoping winch motor",
+                    "pressure [{unit}]",
+                    traces(&["TLS pump press", "TLS out press", "TLS in press"]),
+                ),
+                Panel::new(
+                    "Slewing gear motors",
+                    "pressure [{unit}]",
+                    traces(&["SL pump press", "SL CCW press", "SL CW press"]),
+                ),
+                Panel::new(
+                    "Telescoping: drum payout and telescope speed",
+                    "speed [{unit}]",
+                    traces(&["Drum speed", "Tls speed"]),
+                ),
+                Panel::new("Slewing rate", "rate [{unit}]", traces(&["Slew rate"])),
             ],
         ),
         View::new(
