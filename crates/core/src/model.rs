@@ -206,6 +206,12 @@ pub struct Model {
     pub tls_hyd: Option<HydraulicDrive>,
     /// Hydraulic slewing drive; `None` = the kinematic velocity source `slew_drive`.
     pub slew_hyd: Option<HydraulicDrive>,
+    /// Crane-hook load swinging on the hoist rope from the tip (`mechanics::hook`); `None` =
+    /// no hook.
+    pub hook: Option<crate::mechanics::hook::Hook>,
+    /// Index of the hook's first state (position in G [m], then velocity [m/s]); set by
+    /// [`Model::compile`].
+    pub hook_state: usize,
     /// PLC.
     pub plc: PlcParams,
     /// Vessel motion (offshore) or MRU signal (quayside).
@@ -336,6 +342,13 @@ impl Model {
         if let Some(dr) = self.slew_hyd.as_mut() {
             n = dr.circuit.layout(n);
         }
+        self.hook_state = n;
+        if let Some(h) = &self.hook {
+            positive("hook.mass", h.mass)?;
+            positive("hook.rope_length", h.rope_length)?;
+            positive("mechanics.hoist.rope_ea", h.ea)?;
+            n += 6;
+        }
         self.n_states = n;
         let mut atol = vec![0.0; n];
         // Newton tolerances: ~1e-8 rad (0.2 µm at the tip), 100 Pa; see docs/integration.md
@@ -347,6 +360,13 @@ impl Model {
         atol[sx::PSI] = 1e-8;
         atol[sx::PSI_D] = 1e-7;
         atol[sx::U_D] = 1e-7;
+        if self.hook.is_some() {
+            // hook position ~0.1 µm, velocity ~1 µm/s, as the tip (1e-8 rad × 18 m)
+            for k in 0..3 {
+                atol[self.hook_state + k] = 1e-7;
+                atol[self.hook_state + 3 + k] = 1e-6;
+            }
+        }
         for c in self.circuits() {
             for k in c.node_state.iter().flatten() {
                 atol[*k] = 100.0;
@@ -382,6 +402,11 @@ impl Model {
         ];
         if i < sx::N {
             return MECH[i].into();
+        }
+        if self.hook.is_some() && (self.hook_state..self.hook_state + 6).contains(&i) {
+            let k = i - self.hook_state;
+            let what = if k < 3 { "position" } else { "velocity" };
+            return format!("hook {what} {}", ["x", "y", "z"][k % 3]);
         }
         for c in self.circuits() {
             for (ni, k) in c.node_state.iter().enumerate() {

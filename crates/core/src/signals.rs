@@ -54,6 +54,12 @@ pub struct Outputs {
     pub tip_error_w: [f64; 3],
     /// Tip position, velocity and acceleration in the vessel, global and walkway frames.
     pub tip_motion: crate::tip::TipMotion,
+    /// Hook position in G [m] (the hook pendulum; zeros without a hook).
+    pub hook_pos: [f64; 3],
+    /// Hoist rope tension [N].
+    pub hook_tension: f64,
+    /// Swing angle of the hoist rope from the vertical [rad].
+    pub hook_swing: f64,
     /// Cylinder pin-to-pin length [m].
     pub cyl_length: f64,
     /// Cylinder piston velocity [m/s].
@@ -191,6 +197,20 @@ pub fn outputs(m: &Model, d: &mut Data) -> Outputs {
         stored_energy: d.stored_energy(m),
         ..Default::default()
     };
+    if let Some(hk) = &m.hook {
+        let k = m.hook_state;
+        let r_h = Vector3::new(x[k], x[k + 1], x[k + 2]);
+        let v_h = Vector3::new(x[k + 3], x[k + 4], x[k + 5]);
+        let pose = crate::tip::physical_pose(m, d.time);
+        let tip_v = Vector3::from(o.tip_motion.vessel);
+        let p_t = pose.point(&tip_v, &r_c, &r_e);
+        let dvec = p_t - r_h;
+        let l = dvec.norm().max(1e-9);
+        let v_t = Vector3::from(o.tip_motion.vel_global);
+        o.hook_pos = r_h.into();
+        o.hook_tension = hk.tension(l, dvec.dot(&(v_t - v_h)) / l);
+        o.hook_swing = (dvec.z / l).clamp(-1.0, 1.0).acos();
+    }
     for (ci, (cc, hh)) in d.circuit_results(m).enumerate() {
         o.tank_outflow += hh.tank_outflow;
         o.p_work += hh.work_power;
@@ -983,6 +1003,35 @@ pub fn visit(
             tm.acc_walkway[k],
         );
     }
+    for (k, ax) in ["X", "Y", "Z"].iter().enumerate() {
+        s(
+            &format!("Hook {ax}"),
+            &format!("hook_{}", ax.to_lowercase()),
+            "m",
+            "m",
+            1.0,
+            "crane hook position, global (0 without a hook)",
+            o.hook_pos[k],
+        );
+    }
+    s(
+        "Hoist rope tension",
+        "hoist_tension",
+        "N",
+        "kN",
+        KN,
+        "hoist rope tension at the tip sheave",
+        o.hook_tension,
+    );
+    s(
+        "Hook swing angle",
+        "hook_swing",
+        "rad",
+        "deg",
+        DEG,
+        "hoist rope angle from the vertical",
+        o.hook_swing,
+    );
     s(
         "Luff rate",
         "luff_rate",

@@ -102,9 +102,13 @@ pub struct PlantAux {
 /// The base motion the gangway feels at time `t` [s]: still on the quayside, the excitation's
 /// vessel motion at the equipment point offshore (vessel axes).
 pub fn base_motion(m: &Model, t: f64) -> BaseMotion {
+    pose_base_motion(m, &crate::tip::physical_pose(m, t))
+}
+
+fn pose_base_motion(m: &Model, pose: &crate::motion::Pose) -> BaseMotion {
     match m.mode {
         Mode::Quayside => BaseMotion::still(m.gravity),
-        Mode::Offshore => m.excitation.eval(t).base_motion(
+        Mode::Offshore => pose.base_motion(
             &Vector3::from(m.plc.mru_point),
             &Vector3::from(m.plc.equipment_point),
             m.gravity,
@@ -194,17 +198,44 @@ pub fn rhs(
         );
         slew_torque = drive_force(dr, &hyd.slew, psi, psid, inp.slew_brake);
     }
-    let q_s = tr - tf + mp.tls_friction.force(sd) + mp.tls_stop.force(s, sd, 0.0, mp.stroke_max);
-    let q_th = (f_hyd + f_other) * g.arm;
+    let mut q_s =
+        tr - tf + mp.tls_friction.force(sd) + mp.tls_stop.force(s, sd, 0.0, mp.stroke_max);
+    let mut q_th = (f_hyd + f_other) * g.arm;
     // every Newton iteration and Jacobian column of a step evaluates the base at the same t
-    let base = match mech.base_cache {
-        Some((tc, b)) if tc == t => b,
+    let (base, pose) = match mech.base_cache {
+        Some((tc, b, p)) if tc == t => (b, p),
         _ => {
-            let b = base_motion(m, t);
-            mech.base_cache = Some((t, b));
-            b
+            let p = crate::tip::physical_pose(m, t);
+            let b = pose_base_motion(m, &p);
+            mech.base_cache = Some((t, b, p));
+            (b, p)
         }
     };
+    if let Some(hk) = &m.hook {
+        // the hook pendulum (mechanics/hook.rs): rope force on the hook and on the tip
+        let k = m.hook_state;
+        let (tip_v, jac) = crate::tip::tip_jacobian(m, psi, th, s);
+        let v_rel = jac[0] * psid + jac[1] * thd + jac[2] * sd;
+        let r_c = Vector3::from(m.plc.mru_point);
+        let r_gv = pose.rotation();
+        let p_t = pose.point(&tip_v, &r_c, &Vector3::from(m.plc.equipment_point));
+        let v_t = pose.point_velocity(&tip_v, &r_c) + r_gv * v_rel;
+        let r_h = Vector3::new(x[k], x[k + 1], x[k + 2]);
+        let v_h = Vector3::new(x[k + 3], x[k + 4], x[k + 5]);
+        let dvec = p_t - r_h;
+        let l = dvec.norm().max(1e-9);
+        let e = dvec / l;
+        let tension = hk.tension(l, e.dot(&(v_t - v_h)));
+        let a_h = e * (tension / hk.mass) - Vector3::z() * m.gravity;
+        for j in 0..3 {
+            dx[k + j] = v_h[j];
+            dx[k + 3 + j] = a_h[j];
+        }
+        let f_v = r_gv.transpose() * (-e * tension);
+        slew_torque += f_v.dot(&jac[0]);
+        q_th += f_v.dot(&jac[1]);
+        q_s += f_v.dot(&jac[2]);
+    }
     let slew_dyn = m.slew_hyd.as_ref();
     let qdd = mp.accelerations(
         [psi, th, s],
@@ -284,7 +315,24 @@ impl Data {
         x[sx::PSI] = psi;
         let mut mech = MechWork::default();
         let still = BaseMotion::still(m.gravity);
-        let (_, f) = mp.mass_and_forces([psi, th, s0], [0.0; 3], &still, &mut mech);
+        let (_, mut f) = mp.mass_and_forces([psi, th, s0], [0.0; 3], &still, &mut mech);
+        if let Some(hk) = &m.hook {
+            // the hook hangs at rest below the tip: its weight acts on the tip (Q = F·∂r_t/∂q)
+            let (tip_v, jac) = crate::tip::tip_jacobian(m, psi, th, s0);
+            let w = -Vector3::z() * (hk.mass * m.gravity);
+            for j in 0..3 {
+                f[j] += w.dot(&jac[j]);
+            }
+            let pose = crate::tip::physical_pose(m, 0.0);
+            let p_t = pose.point(
+                &tip_v,
+                &Vector3::from(m.plc.mru_point),
+                &Vector3::from(m.plc.equipment_point),
+            );
+            let k = m.hook_state;
+            let r_h = p_t - Vector3::z() * hk.static_length(m.gravity);
+            x[k..k + 3].copy_from_slice(r_h.as_slice());
+        }
         // drum payout holding the telescope at s0 (bisection: T_r − T_f rises with u)
         let net = |u: f64| {
             let (tf, tr) = mp.ropes.tensions(s0, 0.0, u, 0.0);
@@ -456,7 +504,10 @@ impl Data {
         let dt = m.opt.dt;
         let hyd = &mut self.hyd;
         let mech = &mut self.mech;
+        // the settling phase holds the vessel at its t = 0 pose
+        let frozen = self.settling;
         let mut f = |tt: f64, x: &[f64], dx: &mut [f64]| {
+            let tt = if frozen { 0.0 } else { tt };
             rhs(m, &inp, tt, x, dx, hyd, mech, false);
         };
         solver::step(

@@ -42,6 +42,29 @@ pub fn tip_vessel(m: &Model, psi: f64, theta: f64, s: f64) -> Vector3<f64> {
     Vector3::from(m.plc.equipment_point) + rot_z(psi) * m.mech.tip_s(theta, s)
 }
 
+/// Tip position in vessel coordinates and its Jacobian columns ∂r_t/∂(ψ, θ, s) [m/rad, m/rad,
+/// m/m] (ψ exact: a rotation about z_V through the equipment point; θ, s by central
+/// differences of the exact map, error O(δ²) ≈ 1e-12).
+pub fn tip_jacobian(m: &Model, psi: f64, theta: f64, s: f64) -> (Vector3<f64>, [Vector3<f64>; 3]) {
+    const D: f64 = 1e-6;
+    let rz = rot_z(psi);
+    let ts = m.mech.tip_s(theta, s);
+    let p = Vector3::from(m.plc.equipment_point) + rz * ts;
+    let j_psi = Vector3::z().cross(&(rz * ts));
+    let j_th = rz * (m.mech.tip_s(theta + D, s) - m.mech.tip_s(theta - D, s)) / (2.0 * D);
+    let j_s = rz * (m.mech.tip_s(theta, s + D) - m.mech.tip_s(theta, s - D)) / (2.0 * D);
+    (p, [j_psi, j_th, j_s])
+}
+
+/// The vessel pose the gangway physically moves with: the excitation offshore, still on the
+/// quayside (where the motion reaches only the PLC).
+pub fn physical_pose(m: &Model, t: f64) -> Pose {
+    match m.mode {
+        Mode::Offshore => m.excitation.eval(t),
+        Mode::Quayside => Pose::default(),
+    }
+}
+
 /// Walkway orientation in G for vessel rotation `r_gv` and joints ψ, θ.
 pub fn walkway_rotation(r_gv: &Matrix3<f64>, psi: f64, theta: f64) -> Matrix3<f64> {
     r_gv * rot_z(psi) * rot_y(-theta)
@@ -59,10 +82,7 @@ pub fn tip_motion(m: &Model, t: f64, x: &[f64], dx: &[f64]) -> TipMotion {
     let (p0, pp, pm) = (at(0.0), at(TAU), at(-TAU));
     let v_rel = (pp - pm) / (2.0 * TAU);
     let a_rel = (pp - 2.0 * p0 + pm) / (TAU * TAU);
-    let pose = match m.mode {
-        Mode::Offshore => m.excitation.eval(t),
-        Mode::Quayside => Pose::default(),
-    };
+    let pose = physical_pose(m, t);
     let r = pose.rotation();
     let r_c = Vector3::from(m.plc.mru_point);
     let w = pose.omega();

@@ -100,6 +100,8 @@ pub struct Gangway {
     pub slew_delay: f64,
     /// Slewing drive speed response time constant [s].
     pub slew_time_constant: f64,
+    /// Hoist rope: (EA [N], damping [N·s/m], default length tip sheave → hook [m]).
+    pub hoist: [f64; 3],
     /// Hydraulic telescoping drive (`None`: `drives.telescoping.model = "velocity"`).
     pub tls_hyd: Option<HydraulicDrive>,
     /// Hydraulic slewing drive (`None`: `drives.slewing.model = "velocity"`).
@@ -370,6 +372,11 @@ pub fn gangway(d: &Doc) -> Result<Gangway, FileError> {
         slew_max_speed: d.pos("drives.slewing.max_speed", Dim::AngularSpeed)?,
         slew_delay: d.nonneg("drives.slewing.delay", Dim::Time)?,
         slew_time_constant: d.pos("drives.slewing.time_constant", Dim::Time)?,
+        hoist: [
+            d.pos("mechanics.hoist.rope_ea", Dim::Force)?,
+            d.nonneg("mechanics.hoist.rope_damping", Dim::Damping)?,
+            d.pos("mechanics.hoist.rope_length", Dim::Length)?,
+        ],
         tls_hyd: hydraulic_drive(d, "telescoping", CircuitKind::Telescoping)?,
         slew_hyd: hydraulic_drive(d, "slewing", CircuitKind::Slewing)?,
         controller,

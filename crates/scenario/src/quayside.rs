@@ -11,15 +11,15 @@
 //! The pedestal stands still; the motion reaches the PLC only as MRU signals; AMC is on and the
 //! reference locked at the start.
 //!
-//! Loads (thesis §1.1): crane hook mode tests carry the 1000 kg hook load at the tip (the hook
-//! is a point mass at the tip sheave; its pendulum swing is not modelled). The heave test
+//! Loads (thesis §1.1): crane hook mode tests carry the 1000 kg hook load, swinging as a
+//! pendulum on the hoist rope from the tip (`[mechanics.hoist]`, `mechanics/hook.rs`). The heave test
 //! (our definition, after §9.2: "heave test with 500 kg hook load, luffing and telescoping
 //! compensating") imposes a heave sine on the MRU with the gangway at 10° luffing, so the tip's
 //! vertical motion needs luffing (walkway z = cos 10° of it) and telescoping (walkway x =
 //! sin 10°, plus the second-order arc), amplitude 1.5 m at every speed, speed 0.25-1.0 m/s
 //! (the telescoping test speeds), 500 kg at the tip.
 
-use crate::scenario::{OutputSpec, ParamsSource, PayloadSpec, Scenario};
+use crate::scenario::{HookSpec, OutputSpec, ParamsSource, Scenario};
 use crate::Error;
 use gw_core::model::{Initial, Mode};
 use gw_core::motion::{Excitation, Sine, TanhRamp};
@@ -144,12 +144,10 @@ pub fn spec(id_text: &str) -> Result<TestSpec, Error> {
     })
 }
 
-fn hook(mass: f64) -> PayloadSpec {
-    PayloadSpec {
-        name: "hook load".into(),
+fn hook(mass: f64) -> HookSpec {
+    HookSpec {
         mass,
-        carrier: gw_core::mechanics::Carrier::Telescope,
-        position: None,
+        rope_length: None,
     }
 }
 
@@ -293,10 +291,11 @@ pub fn scenario(id_text: &str) -> Result<Scenario, Error> {
             plots: true,
         },
         mru: None,
-        payloads: match (t.actuator, t.mode) {
-            (4, _) => vec![hook(HEAVE_HOOK_LOAD)],
-            (_, 2) => vec![hook(CHM_HOOK_LOAD)],
-            _ => Vec::new(),
+        payloads: Vec::new(),
+        hook: match (t.actuator, t.mode) {
+            (4, _) => Some(hook(HEAVE_HOOK_LOAD)),
+            (_, 2) => Some(hook(CHM_HOOK_LOAD)),
+            _ => None,
         },
         sea_check: None,
         origin: format!("quayside {}", t.id),

@@ -84,8 +84,10 @@ pub struct Scenario {
     pub output: OutputSpec,
     /// MRU model (`None` = ideal).
     pub mru: Option<MruSpec>,
-    /// Point masses on the gangway (live load on the walkway, hook load), `[[payload]]`.
+    /// Point masses on the gangway (live load on the walkway), `[[payload]]`.
     pub payloads: Vec<PayloadSpec>,
+    /// Crane-hook load swinging on the hoist rope from the tip, `[hook]`.
+    pub hook: Option<HookSpec>,
     /// Self-check of the sea-state synthesis, when the motion is a sea state.
     pub sea_check: Option<SeaCheck>,
     /// Source of the scenario (file name or `quayside <id>`), for messages and metadata.
@@ -166,6 +168,15 @@ pub struct PayloadSpec {
     pub carrier: gw_core::mechanics::Carrier,
     /// Position in boom coordinates [m] (telescope: at zero stroke); `None` = at the tip.
     pub position: Option<[f64; 3]>,
+}
+
+/// The hook load of a scenario (`[hook]`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct HookSpec {
+    /// Hook and load mass [kg].
+    pub mass: f64,
+    /// Rope length tip sheave → hook [m]; `None` = the parameter file's `mechanics.hoist`.
+    pub rope_length: Option<f64>,
 }
 
 /// MRU settings of a scenario (times in seconds; converted to steps at compile).
@@ -586,6 +597,18 @@ pub fn from_doc(d: &Doc) -> Result<Scenario, Error> {
             position,
         });
     }
+    let hook = if d.has("hook") {
+        Some(HookSpec {
+            mass: d.pos("hook.mass", Dim::Mass)?,
+            rope_length: if d.has("hook.rope_length") {
+                Some(d.pos("hook.rope_length", Dim::Length)?)
+            } else {
+                None
+            },
+        })
+    } else {
+        None
+    };
     let amc = d.bool_or("controller.amc", true)?;
     let amc_on_time = if d.has("controller.amc_on_time") {
         Some(d.nonneg("controller.amc_on_time", Dim::Time)?)
@@ -690,6 +713,7 @@ pub fn from_doc(d: &Doc) -> Result<Scenario, Error> {
         output,
         mru,
         payloads,
+        hook,
         sea_check,
         origin: d.file.clone(),
         lines,
@@ -862,6 +886,13 @@ pub fn compile(sc: &Scenario, gw: &Gangway) -> Result<Model, Error> {
         active: [gw.slew_hyd.is_some(), true, true],
         tls_hyd: gw.tls_hyd.clone(),
         slew_hyd: gw.slew_hyd.clone(),
+        hook: sc.hook.as_ref().map(|h| gw_core::mechanics::hook::Hook {
+            mass: h.mass,
+            rope_length: h.rope_length.unwrap_or(gw.hoist[2]),
+            ea: gw.hoist[0],
+            damping: gw.hoist[1],
+        }),
+        hook_state: 0,
         luffing: gw.luffing.clone(),
         roles: gw.roles.clone(),
         slew_drive: VelocityDrive {

@@ -128,7 +128,7 @@ fn winch_brake_holds_the_telescope_at_45_degrees() {
         sc.duration = 20.0;
     });
     let dr = m.tls_hyd.as_ref().unwrap();
-    let load: f64 = (m.mech.telescope.mass + m.mech.payloads.iter().map(|p| p.mass).sum::<f64>())
+    let load: f64 = (m.mech.telescope.mass + m.hook.as_ref().map_or(0.0, |h| h.mass))
         * m.gravity
         * (45.0 * DEG).sin();
     let s0 = m.initial.stroke;
@@ -266,4 +266,70 @@ fn heave_test_uses_luffing_and_telescoping() {
     );
     assert!(st.err_rms() < 0.03, "tip error rms {}", st.err_rms());
     assert!(st.drive_energy[1] > 0.05 * st.drive_energy[0]);
+}
+
+/// The crane hook swings as a pendulum on the hoist rope (mechanics/hook.rs): displaced
+/// sideways with the gangway braked (AMC off, test 21100's 45° configuration), it swings with
+/// the period 2π·√(l/g) of its (statically stretched) rope length; hanging at rest it loads the
+/// gangway exactly as the same mass fixed at the tip.
+#[test]
+fn hook_pendulum_period_and_static_load() {
+    let m = quayside_model("21100", |sc| {
+        sc.amc = false;
+        sc.duration = 30.0;
+        sc.excitation = gw_core::motion::Excitation::Sines {
+            sines: vec![],
+            ramp: None,
+        };
+    });
+    let hk = m.hook.clone().expect("CHM tests carry the hook");
+    assert_eq!(hk.mass, 1000.0);
+    let k = m.hook_state;
+    let mut d = Data::new(&m).unwrap();
+    // hanging at rest below the tip after the settling phase
+    let o = signals::outputs(&m, &mut d);
+    assert!(o.hook_swing < 1e-4, "swing {}", o.hook_swing);
+    assert!((o.hook_tension - hk.mass * m.gravity).abs() < 1e-3 * hk.mass * m.gravity);
+    // same static cap pressure as 1000 kg fixed at the tip
+    let fixed = quayside_model("21100", |sc| {
+        sc.amc = false;
+        sc.hook = None;
+        sc.payloads = vec![gw_scenario::scenario::PayloadSpec {
+            name: "fixed".into(),
+            mass: 1000.0,
+            carrier: gw_core::mechanics::Carrier::Telescope,
+            position: None,
+        }];
+    });
+    let df = Data::new(&fixed).unwrap();
+    let cap = |m: &Model, d: &Data| d.hydraulics().p[m.roles.cap];
+    let (p_hook, p_fixed) = (cap(&m, &d), cap(&fixed, &df));
+    assert!(
+        (p_hook - p_fixed).abs() < 1e-4 * p_fixed,
+        "cap {} vs {} bar",
+        p_hook / 1e5,
+        p_fixed / 1e5
+    );
+    // displace 0.2 m sideways (global y) at rest and count the swing's zero crossings
+    let y0 = d.x[k + 1];
+    d.x[k + 1] += 0.2;
+    d.solver.reset();
+    let n = (m.opt.duration / m.opt.dt).round() as u64;
+    let mut crossings = Vec::new();
+    let mut last = 0.2;
+    for _ in 0..n {
+        gw_core::step(&m, &mut d).unwrap();
+        let y = d.x[k + 1] - y0;
+        if last > 0.0 && y <= 0.0 {
+            crossings.push(d.time - m.opt.dt * y / (y - last));
+        }
+        last = y;
+    }
+    assert!(crossings.len() >= 5, "{crossings:?}");
+    let period = (crossings[crossings.len() - 1] - crossings[0]) / (crossings.len() - 1) as f64;
+    let expect = 2.0 * std::f64::consts::PI * (hk.static_length(m.gravity) / m.gravity).sqrt();
+    assert!(
+        (period - expect).abs() < 0.01 * expect,
+        "period {period} s, 2π√(l/g) = {expect} s"
+    );
 }

@@ -16,6 +16,7 @@
 //! the 2-D configuration) have q̈ = 0 and are left out of the solve.
 
 pub mod geometry;
+pub mod hook;
 pub mod ropes;
 
 use crate::hydraulics::orifice::smoothstep;
@@ -547,9 +548,10 @@ impl MechParams {
 #[derive(Default)]
 pub struct MechWork {
     bodies: Vec<BodyKin>,
-    /// The base motion of the last evaluation time: every Newton iteration and Jacobian column
-    /// of a step evaluates the excitation at the same t (`sim::rhs`).
-    pub base_cache: Option<(f64, BaseMotion)>,
+    /// The base motion and physical vessel pose of the last evaluation time: every Newton
+    /// iteration and Jacobian column of a step evaluates the excitation at the same t
+    /// (`sim::rhs`).
+    pub base_cache: Option<(f64, BaseMotion, crate::motion::Pose)>,
 }
 
 impl Clone for MechWork {

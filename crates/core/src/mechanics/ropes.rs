@@ -30,20 +30,26 @@ pub struct Ropes {
 /// Strain band over which a rope goes from slack to taut (C¹ smoothing) [-].
 const SLACK_BAND: f64 = 1e-6;
 
+/// Tension [N] of a tension-only rope of axial stiffness `ea` [N] and damping `damping`
+/// [N·s/m] at geometric length `l` [m], unstretched length `big_l` [m] and stretch rate `rate`
+/// [m/s]: `EA·ε⁺ + c·ε̇·[taut]`, with a C¹ positive part (exact above +band, quadratic blend on
+/// ±band, zero below −band) and the damping faded in over the band.
+pub fn rope_tension(ea: f64, damping: f64, l: f64, big_l: f64, rate: f64) -> f64 {
+    let e = (l - big_l) / big_l;
+    let pos = if e >= SLACK_BAND {
+        e
+    } else if e > -SLACK_BAND {
+        (e + SLACK_BAND) * (e + SLACK_BAND) / (4.0 * SLACK_BAND)
+    } else {
+        0.0
+    };
+    let t = ea * pos + damping * rate * smoothstep((e + SLACK_BAND) / (2.0 * SLACK_BAND));
+    t.max(0.0)
+}
+
 impl Ropes {
     fn tension(&self, l: f64, big_l: f64, rate: f64) -> f64 {
-        let e = (l - big_l) / big_l;
-        // C¹ positive part: exact above +band, quadratic blend on ±band, zero below −band
-        let pos = if e >= SLACK_BAND {
-            e
-        } else if e > -SLACK_BAND {
-            (e + SLACK_BAND) * (e + SLACK_BAND) / (4.0 * SLACK_BAND)
-        } else {
-            0.0
-        };
-        let t =
-            self.ea * pos + self.damping * rate * smoothstep((e + SLACK_BAND) / (2.0 * SLACK_BAND));
-        t.max(0.0)
+        rope_tension(self.ea, self.damping, l, big_l, rate)
     }
 
     /// (front, rear) tensions [N] at stroke `s` [m], stroke rate `sd` [m/s], drum payout `u` [m]

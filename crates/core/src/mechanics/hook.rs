@@ -1,0 +1,58 @@
+//! The crane-hook load as a pendulum (thesis §1.1: the hoisting winch lifts up to 1000 kg in
+//! crane hook mode; the thesis leaves hoisting out). The hook and its load are a point mass on
+//! an elastic, tension-only hoist rope hanging from the tip sheave. Its position and velocity
+//! are states in inertial axes G (the global frame; on the quayside the still pedestal's frame):
+//!
+//! ```text
+//! m·r̈_h = T·(p_t − r_h)/l − m·g·e_z,   l = |p_t − r_h|,   T = EA·ε⁺ + c·ε̇ (ropes.rs)
+//! ```
+//!
+//! with p_t the physical tip position. The rope pulls the tip with `−T·(p_t − r_h)/l`; in the
+//! gangway's equations this point force enters as the generalized forces
+//! `Q_j = F_V · ∂r_t/∂q_j` (F in vessel axes, r_t the tip in vessel coordinates, q = ψ, θ, s).
+//! A rigid rope and a still tip give the pendulum period `2π·√(l/g)`, which a test checks.
+
+use serde::{Deserialize, Serialize};
+
+/// The hook load and its hoist rope.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Hook {
+    /// Hook and load mass [kg].
+    pub mass: f64,
+    /// Unstretched rope length from the tip sheave to the hook [m].
+    pub rope_length: f64,
+    /// Axial stiffness EA of the rope (all falls together) [N].
+    pub ea: f64,
+    /// Rope damping [N·s/m].
+    pub damping: f64,
+}
+
+impl Hook {
+    /// Rope tension [N] at length `l` [m] and stretch rate `l_dot` [m/s].
+    pub fn tension(&self, l: f64, l_dot: f64) -> f64 {
+        super::ropes::rope_tension(self.ea, self.damping, l, self.rope_length, l_dot)
+    }
+
+    /// Rope length [m] in static equilibrium (tension = weight at gravity `g`).
+    pub fn static_length(&self, g: f64) -> f64 {
+        self.rope_length * (1.0 + self.mass * g / self.ea)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn static_stretch_carries_the_weight() {
+        let h = Hook {
+            mass: 1000.0,
+            rope_length: 5.0,
+            ea: 2e7,
+            damping: 0.0,
+        };
+        let l = h.static_length(9.81);
+        assert!((h.tension(l, 0.0) - 9810.0).abs() < 1e-6);
+        assert_eq!(h.tension(4.9, 0.0), 0.0);
+    }
+}
