@@ -333,3 +333,48 @@ fn hook_pendulum_period_and_static_load() {
         "period {period} s, 2π√(l/g) = {expect} s"
     );
 }
+
+/// The 6-DOF offshore run with AMC off: the true tip error is the rigid-body motion of the tip
+/// point carried by the vessel, checked against nalgebra's own roll-pitch-yaw rotation of the
+/// tip's vessel coordinates (independent of `motion.rs`), with the joints as they are (valves
+/// closed and brakes applied: the gangway only deflects elastically under the vessel's
+/// accelerations).
+#[test]
+fn six_dof_offshore_amc_off_tip_is_the_rigid_body_transform() {
+    use nalgebra::{Rotation3, Vector3};
+    let m = scenario_model("scenarios/offshore_6dof.toml", |sc| sc.amc = false);
+    let sines = match &m.excitation {
+        gw_core::motion::Excitation::Sines { sines, ramp } => (sines.clone(), *ramp),
+        _ => unreachable!("the scenario is sinusoidal"),
+    };
+    let r_c = Vector3::from(m.plc.mru_point);
+    let r_e = Vector3::from(m.plc.equipment_point);
+    let mut worst: f64 = 0.0;
+    let mut largest: f64 = 0.0;
+    run(&m, 50, |d, o| {
+        let Some(r) = d.plc.ref_point else { return };
+        let tip_v =
+            r_e + gw_core::mechanics::rot_z(d.x[sx::PSI]) * m.mech.tip_s(d.x[sx::THETA], d.x[sx::S]);
+        let ramp = sines.1.map_or(1.0, |rp| rp.eval(o.time).0);
+        let eta: Vec<f64> = (0..6)
+            .map(|k| {
+                sines
+                    .0
+                    .iter()
+                    .filter(|s| s.dof == k)
+                    .map(|s| {
+                        ramp * s.amplitude
+                            * (2.0 * std::f64::consts::PI * o.time / s.period + s.phase).sin()
+                    })
+                    .sum()
+            })
+            .collect();
+        let rot = Rotation3::from_euler_angles(eta[3], eta[4], eta[5]);
+        let p = (r_c - r_e) + Vector3::new(eta[0], eta[1], eta[2]) + rot * (tip_v - r_c);
+        let err = p - Vector3::from(r);
+        worst = worst.max((Vector3::from(o.tip_error) - err).norm());
+        largest = largest.max(err.norm());
+    });
+    assert!(largest > 0.5, "the vessel motion moves the tip by {largest} m");
+    assert!(worst < 1e-9, "tip error differs from the rigid-body transform by {worst} m");
+}
