@@ -207,7 +207,7 @@ fn constant_nan_and_tiny_data_do_not_panic() {
         let out = keep.as_deref().unwrap_or(dir.path()).join(name);
         let files = render(&table, &standard_views(), &out, &[Format::Png, Format::Svg])
             .unwrap_or_else(|e| panic!("{name}: {e}"));
-        assert_eq!(files.len(), 18, "{name}");
+        assert_eq!(files.len(), 2 * standard_views().len(), "{name}");
         for f in files.iter().filter(|f| f.extension().unwrap() == "png") {
             png_size(f);
         }

@@ -654,7 +654,7 @@ fn catalogue_ids() {
             .compile()
             .unwrap();
     }
-    // loads: CHM tests carry the 1000 kg hook, heave tests 500 kg at the tip, PTM tests none
+    // loads: CHM tests carry the 1000 kg hook, heave tests 500 kg, PTM tests none
     for (id, load) in [
         ("21100", 1000.0),
         ("14050", 500.0),
@@ -662,8 +662,8 @@ fn catalogue_ids() {
         ("13100", 0.0),
     ] {
         let m = quayside::scenario(id).unwrap().compile().unwrap();
-        let total: f64 = m.mech.payloads.iter().map(|p| p.mass).sum();
-        assert_eq!(total, load, "{id}");
+        assert_eq!(m.hook.as_ref().map_or(0.0, |h| h.mass), load, "{id}");
+        assert!(m.mech.payloads.is_empty());
     }
     let heave = quayside::scenario("14100").unwrap().compile().unwrap();
     assert!((heave.initial.luff.to_degrees() - 10.0).abs() < 1e-12);

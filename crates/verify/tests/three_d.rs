@@ -353,8 +353,8 @@ fn six_dof_offshore_amc_off_tip_is_the_rigid_body_transform() {
     let mut largest: f64 = 0.0;
     run(&m, 50, |d, o| {
         let Some(r) = d.plc.ref_point else { return };
-        let tip_v =
-            r_e + gw_core::mechanics::rot_z(d.x[sx::PSI]) * m.mech.tip_s(d.x[sx::THETA], d.x[sx::S]);
+        let tip_v = r_e
+            + gw_core::mechanics::rot_z(d.x[sx::PSI]) * m.mech.tip_s(d.x[sx::THETA], d.x[sx::S]);
         let ramp = sines.1.map_or(1.0, |rp| rp.eval(o.time).0);
         let eta: Vec<f64> = (0..6)
             .map(|k| {
@@ -375,6 +375,12 @@ fn six_dof_offshore_amc_off_tip_is_the_rigid_body_transform() {
         worst = worst.max((Vector3::from(o.tip_error) - err).norm());
         largest = largest.max(err.norm());
     });
-    assert!(largest > 0.5, "the vessel motion moves the tip by {largest} m");
-    assert!(worst < 1e-9, "tip error differs from the rigid-body transform by {worst} m");
+    assert!(
+        largest > 0.5,
+        "the vessel motion moves the tip by {largest} m"
+    );
+    assert!(
+        worst < 1e-9,
+        "tip error differs from the rigid-body transform by {worst} m"
+    );
 }
