@@ -181,6 +181,10 @@ pub struct HydScratch {
     pub boundary_power: f64,
     /// Whether the boundary nodes' pressure, density and bulk modulus are filled in.
     pub boundaries_ready: bool,
+    /// Whether the boundary nodes' enthalpy is filled in.
+    pub boundary_h_ready: bool,
+    /// Node specific flow enthalpies h(p) [J/kg] (filled when auditing).
+    pub h: Vec<f64>,
     /// Mechanical power the fluid delivers to the actuators [W]: Σ p·dV/dt of moving chambers
     /// (= F·v of cylinders) plus T·ω of motors.
     pub work_power: f64,
@@ -241,6 +245,8 @@ impl Circuit {
             boundary_power: 0.0,
             work_power: 0.0,
             boundaries_ready: false,
+            boundary_h_ready: false,
+            h: vec![0.0; n],
         }
     }
 
@@ -282,7 +288,7 @@ impl Circuit {
             ..Default::default()
         };
         if audit {
-            f.loss = mdot * (self.fluid.enthalpy(s.p[a]) - self.fluid.enthalpy(s.p[b]));
+            f.loss = mdot * (s.h[a] - s.h[b]);
         }
         f
     }
@@ -311,12 +317,18 @@ impl Circuit {
                 let (rho, beta) = self.fluid.state(p);
                 s.rho[i] = rho;
                 s.beta[i] = beta;
+                if audit {
+                    s.h[i] = self.fluid.enthalpy(p);
+                }
+            } else if audit && !s.boundary_h_ready {
+                s.h[i] = self.fluid.enthalpy(s.p[i]);
             }
             s.vol[i] = n.volume;
             s.dvol[i] = 0.0;
             s.mdot_net[i] = 0.0;
         }
         s.boundaries_ready = true;
+        s.boundary_h_ready |= audit;
         s.work_power = 0.0;
         // chamber volumes first: they belong to the nodes
         for e in &self.elements {
@@ -381,7 +393,7 @@ impl Circuit {
                     };
                     if audit {
                         f.source = mdot
-                            * (self.fluid.enthalpy(p_out) - self.fluid.enthalpy(s.p[pu.suction]));
+                            * (s.h[pu.out] - s.h[pu.suction]);
                     }
                     f
                 }
@@ -402,7 +414,7 @@ impl Circuit {
                         ..Default::default()
                     };
                     if audit {
-                        let hn = self.fluid.enthalpy(s.p[n]);
+                        let hn = s.h[n];
                         let ha = self.fluid.enthalpy(pa);
                         f.loss = mdot * (hn - ha);
                         f.source = -mdot * ha;
@@ -449,7 +461,7 @@ impl Circuit {
                 None => {
                     s.tank_outflow -= s.mdot_net[i];
                     if audit {
-                        s.boundary_power -= s.mdot_net[i] * self.fluid.enthalpy(s.p[i]);
+                        s.boundary_power -= s.mdot_net[i] * s.h[i];
                     }
                 }
             }
