@@ -69,6 +69,8 @@ pub struct ControllerDefaults {
     pub tip_acceleration: [f64; 3],
     /// Tip acceleration warning fraction [-].
     pub tip_warning_fraction: f64,
+    /// Tip acceleration level hysteresis fraction [-].
+    pub tip_hysteresis: f64,
     /// Automatic responses (set points ramp time [s], retract set point [-], stroke [m]).
     pub supervisor: SupervisorParams,
 }
@@ -312,6 +314,10 @@ pub fn gangway(d: &Doc) -> Result<Gangway, FileError> {
             [v[0], v[1], v[2]]
         },
         tip_warning_fraction: fraction("tip_acceleration_warning_fraction")?,
+        tip_hysteresis: d.nonneg(
+            &format!("{k}.tip_acceleration_hysteresis"),
+            Dim::Dimensionless,
+        )?,
         supervisor: SupervisorParams {
             responses: Responses {
                 position: response("position_response")?,

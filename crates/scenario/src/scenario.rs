@@ -855,6 +855,7 @@ pub fn compile(sc: &Scenario, gw: &Gangway) -> Result<Model, Error> {
             mru_timeout: c.mru_timeout,
             tip_acceleration: c.tip_acceleration,
             tip_warning_fraction: c.tip_warning_fraction,
+            tip_hysteresis: c.tip_hysteresis,
         },
     };
     let model = Model {

@@ -35,6 +35,10 @@ pub struct SafetyLimits {
     pub tip_acceleration: [f64; 3],
     /// Fraction of the allowable tip acceleration above which a warning is raised [-].
     pub tip_warning_fraction: f64,
+    /// Hysteresis of the tip acceleration levels as a fraction of their thresholds [-]: a level
+    /// falls back only once the acceleration is that fraction below its threshold, so a peak
+    /// hovering at a threshold gives one event, not a chatter of them.
+    pub tip_hysteresis: f64,
 }
 
 /// Level of a supervised signal.
@@ -333,9 +337,14 @@ impl SafetyLimits {
         ];
         for k in 0..3 {
             let a = a_walkway[k].abs();
-            let l = if a > self.tip_acceleration[k] {
+            let alarm = self.tip_acceleration[k];
+            let warn = self.tip_warning_fraction * alarm;
+            // a level is held until the value is the hysteresis fraction below its threshold
+            let held = st.levels[AXES[k].index()];
+            let keep = 1.0 - self.tip_hysteresis;
+            let l = if a > alarm || (held == Level::Alarm && a > keep * alarm) {
                 Level::Alarm
-            } else if a > self.tip_warning_fraction * self.tip_acceleration[k] {
+            } else if a > warn || (held != Level::Normal && a > keep * warn) {
                 Level::Warning
             } else {
                 Level::Normal
@@ -362,6 +371,7 @@ pub(crate) mod tests {
             mru_timeout: 0.5,
             tip_acceleration: [0.359, 1.105, 1.284],
             tip_warning_fraction: 0.8,
+            tip_hysteresis: 0.1,
         }
     }
 
@@ -477,5 +487,19 @@ pub(crate) mod tests {
             (last.signal, last.level, last.value),
             (Signal::TipAccelerationZ, Level::Alarm, 1.3)
         );
+        // hysteresis 10 %: the alarm holds down to 0.9·0.359 = 0.3231, the warning down to
+        // 0.9·0.2872 = 0.2585
+        let n = st.events.len();
+        lim.check_tip_acceleration(&mut st, 3.0, [0.33, 0.0, 0.0]);
+        assert_eq!(st.levels[ix], Level::Alarm);
+        lim.check_tip_acceleration(&mut st, 4.0, [0.32, 0.0, 0.0]);
+        assert_eq!(st.levels[ix], Level::Warning);
+        lim.check_tip_acceleration(&mut st, 5.0, [0.26, 0.0, 0.0]);
+        assert_eq!(st.levels[ix], Level::Warning);
+        lim.check_tip_acceleration(&mut st, 6.0, [0.25, 0.0, 0.0]);
+        assert_eq!(st.levels[ix], Level::Normal);
+        // y and z fell to normal at t = 3 (0 is below every held band); x: alarm → warning →
+        // normal
+        assert_eq!(st.events.len(), n + 4);
     }
 }

@@ -392,8 +392,7 @@ impl Circuit {
                         ..Default::default()
                     };
                     if audit {
-                        f.source = mdot
-                            * (s.h[pu.out] - s.h[pu.suction]);
+                        f.source = mdot * (s.h[pu.out] - s.h[pu.suction]);
                     }
                     f
                 }
