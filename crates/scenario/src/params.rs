@@ -789,8 +789,9 @@ pub fn drive_circuit(
     ))
 }
 
-/// Reads the hydraulic drive `drives.<name>` with its circuit `hydraulics.<name>`, or `None`
-/// when `drives.<name>.model = "velocity"` (the ideal velocity source).
+/// Reads the hydraulic drive `drives.<name>` with its circuit `hydraulics.<name>`; `None` when
+/// `drives.<name>.model = "velocity"` (the ideal velocity source; the hydraulic keys are still
+/// checked).
 fn hydraulic_drive(
     d: &Doc,
     name: &str,
@@ -798,16 +799,18 @@ fn hydraulic_drive(
 ) -> Result<Option<HydraulicDrive>, FileError> {
     let k = format!("drives.{name}");
     let model = d.str(&format!("{k}.model"))?;
-    match model.as_str() {
-        "velocity" => return Ok(None),
-        "hydraulic" => {}
+    let hydraulic = match model.as_str() {
+        "velocity" => false,
+        "hydraulic" => true,
         other => {
             return Err(d.err(
                 &format!("{k}.model"),
                 format!("expected \"hydraulic\" or \"velocity\", got \"{other}\""),
             ))
         }
-    }
+    };
+    // the hydraulic drive's keys and circuit are read (and checked) either way, so a file
+    // switches between the two models by this one key
     let (circuit, roles) = drive_circuit(d, &format!("hydraulics.{name}"), kind)?;
     let rot = kind == CircuitKind::Slewing;
     // slewing: output = slew angle; telescoping: output = drum payout [m] through the drum radius
@@ -839,7 +842,7 @@ fn hydraulic_drive(
         )
     };
     let j_motor = d.nonneg(&format!("{k}.motor_inertia"), Dim::Inertia)?;
-    Ok(Some(HydraulicDrive {
+    let drive = HydraulicDrive {
         circuit,
         roles,
         ratio,
@@ -856,7 +859,8 @@ fn hydraulic_drive(
             damping: d.nonneg(&format!("{k}.brake_damping"), d_dim)?,
             apply_delay: d.nonneg(&format!("{k}.brake_apply_delay"), Dim::Time)?,
         },
-    }))
+    };
+    Ok(hydraulic.then_some(drive))
 }
 
 fn count_arr(d: &Doc, key: &str) -> usize {

@@ -9,7 +9,7 @@ use gw_scenario::units::{accepted, to_si, Dim};
 use gw_scenario::{quayside, Error, BUILTIN_PARAMS};
 use std::path::Path;
 
-const ALL_DIMS: [Dim; 24] = [
+const ALL_DIMS: [Dim; 27] = [
     Dim::Length,
     Dim::Mass,
     Dim::Time,
@@ -34,6 +34,9 @@ const ALL_DIMS: [Dim; 24] = [
     Dim::Temperature,
     Dim::Leakage,
     Dim::Acceleration,
+    Dim::Torque,
+    Dim::RotStiffness,
+    Dim::RotDamping,
 ];
 
 fn doc(text: &str) -> Doc {
@@ -364,6 +367,33 @@ fn core_errors_about_scenario_keys_name_the_scenario_line() {
 // ---------------------------------------------------------------------------------------------
 // Overrides
 // ---------------------------------------------------------------------------------------------
+
+/// One key switches a drive between the hydraulic model and the thesis's ideal velocity drive;
+/// the hydraulic keys stay checked either way.
+#[test]
+fn drive_model_switch_by_override() {
+    let full = scenario_of(SHORT).unwrap().compile().unwrap();
+    assert!(full.tls_hyd.is_some() && full.slew_hyd.is_some() && full.active[0]);
+    let m = scenario_of(&format!(
+        "{SHORT}[overrides]\n\"drives.slewing.model\" = \"velocity\"\n\"drives.telescoping.model\" = \"velocity\"\n"
+    ))
+    .unwrap()
+    .compile()
+    .unwrap();
+    assert!(m.tls_hyd.is_none() && m.slew_hyd.is_none() && !m.active[0]);
+    assert!(m.n_states < full.n_states);
+    let e = scenario_of(&format!(
+        "{SHORT}[overrides]\n\"drives.slewing.model\" = \"electric\"\n"
+    ))
+    .unwrap()
+    .compile()
+    .unwrap_err();
+    let msg = e.to_string();
+    assert!(
+        msg.contains("drives.slewing.model") && msg.contains("velocity"),
+        "{msg}"
+    );
+}
 
 #[test]
 fn overrides_replace_values_in_si() {
