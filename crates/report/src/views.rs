@@ -158,18 +158,20 @@ pub fn standard_views() -> Vec<View> {
         ),
         View::new(
             "power",
-            "Hydraulic power",
+            "Hydraulic power per drive",
             vec![
                 Panel::new(
                     "Power",
                     "power [{unit}]",
-                    traces(&[
-                        "Power total",
-                        "Power pump",
-                        "Power accumulator",
-                        "Power telescoping",
-                        "Power slewing",
-                    ]),
+                    vec![
+                        Trace::new("Power total"),
+                        Trace::new("Power pump").with_label("Luffing pump [{unit}]"),
+                        Trace::new("Power accumulator")
+                            .with_label("Luffing accumulators [{unit}]"),
+                        Trace::new("Power telescoping")
+                            .with_label("Telescoping drive [{unit}]"),
+                        Trace::new("Power slewing").with_label("Slewing drive [{unit}]"),
+                    ],
                 ),
                 Panel::new(
                     "Accumulator gas volume",
