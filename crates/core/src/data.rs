@@ -87,6 +87,9 @@ pub struct Data {
     pub slew_brake: Option<f64>,
     /// Time the telescoping and slewing set points have been zero [s] (brake apply delay).
     pub zero_time: [f64; 2],
+    /// Brake release sequence per drive (telescoping, slewing): the pre-torque valve command
+    /// while the motor takes over the load from the applied brake, and the time spent so far.
+    pub releasing: [Option<(f64, f64)>; 2],
     /// Plant inputs of the last step (to detect jumps for the integrator).
     pub last_inputs: crate::sim::PlantInputs,
     /// Drum encoder calibration: reading = payout + offset [m].

@@ -71,7 +71,10 @@ pub struct VelocityDrive {
 /// A spring-applied holding brake on a drive's output (the winch's parking brake, the slewing
 /// gears' brakes): when applied it anchors the output where it was and holds it with a stiff
 /// spring-damper whose force saturates smoothly at the holding force,
-/// `F = −F_h·tanh((k·(x − x_anchor) + c·ẋ)/F_h)` (no creep below the holding force).
+/// `F = −F_h·tanh((k·(x − x_anchor) + c·ẋ)/F_h)` (no creep below the holding force; a load
+/// above it slips the brake, which moves the anchor: elasto-plastic). It applies when the set
+/// point has been zero for `apply_delay`; on a new set point it releases only when the motor
+/// has taken the load over (pre-torque sequence, `sim::update_brakes`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Brake {
     /// Holding force or torque at the drive output [N or N·m].
@@ -82,6 +85,14 @@ pub struct Brake {
     pub damping: f64,
     /// Time the set point must stay zero before the brake applies [s].
     pub apply_delay: f64,
+    /// Release sequence: the brake lets go once the force it carries is below this fraction of
+    /// its holding force [-] (the motor has taken over the load)...
+    pub release_fraction: f64,
+    /// ...built up by this valve set point [-] in the direction the brake pushes (pre-torque:
+    /// the stalled motor's port pressurises before the brake opens, so the load does not drop)...
+    pub pretorque: f64,
+    /// ...or after this time at the latest [s].
+    pub release_timeout: f64,
 }
 
 impl Brake {
@@ -324,6 +335,13 @@ impl Model {
         for (drive, key) in [(&self.tls_hyd, "telescoping"), (&self.slew_hyd, "slewing")] {
             if let Some(dr) = drive {
                 check_circuit(&dr.circuit, &format!("hydraulics.{key}"))?;
+                if !matches!(dr.circuit.elements.get(dr.roles.motor), Some(Element::Motor(m)) if m.displacement > 0.0)
+                {
+                    return Err(bad(
+                        &format!("hydraulics.{key}.elements"),
+                        "the drive's motor role must be a motor with a positive displacement",
+                    ));
+                }
                 positive(&format!("drives.{key}.ratio"), dr.ratio)?;
                 positive(&format!("drives.{key}.inertia"), dr.inertia)?;
                 positive(&format!("drives.{key}.brake.holding"), dr.brake.holding)?;

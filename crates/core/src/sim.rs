@@ -211,6 +211,8 @@ pub fn rhs(
             (b, p)
         }
     };
+    // the hook's generalized force on the slew joint (kept apart from the drive's torque)
+    let mut q_hook_slew = 0.0;
     if let Some(hk) = &m.hook {
         // the hook pendulum (mechanics/hook.rs): rope force on the hook and on the tip
         let k = m.hook_state;
@@ -232,7 +234,7 @@ pub fn rhs(
             dx[k + 3 + j] = a_h[j];
         }
         let f_v = r_gv.transpose() * (-e * tension);
-        slew_torque += f_v.dot(&jac[0]);
+        q_hook_slew = f_v.dot(&jac[0]);
         q_th += f_v.dot(&jac[1]);
         q_s += f_v.dot(&jac[2]);
     }
@@ -242,7 +244,7 @@ pub fn rhs(
         [psid, thd, sd],
         &base,
         [m.active[0] && slew_dyn.is_some(), m.active[1], m.active[2]],
-        [slew_torque, q_th, q_s],
+        [slew_torque + q_hook_slew, q_th, q_s],
         [slew_dyn.map_or(0.0, |d| d.inertia), 0.0, 0.0],
         mech,
     );
@@ -319,11 +321,12 @@ impl Data {
         if let Some(hk) = &m.hook {
             // the hook hangs at rest below the tip: its weight acts on the tip (Q = F·∂r_t/∂q)
             let (tip_v, jac) = crate::tip::tip_jacobian(m, psi, th, s0);
-            let w = -Vector3::z() * (hk.mass * m.gravity);
+            let pose = crate::tip::physical_pose(m, 0.0);
+            // the weight acts along −z of G; the Jacobian is in vessel axes
+            let w = pose.rotation().transpose() * (-Vector3::z() * (hk.mass * m.gravity));
             for j in 0..3 {
                 f[j] += w.dot(&jac[j]);
             }
-            let pose = crate::tip::physical_pose(m, 0.0);
             let p_t = pose.point(
                 &tip_v,
                 &Vector3::from(m.plc.mru_point),
@@ -400,6 +403,7 @@ impl Data {
             tls_brake: m.tls_hyd.as_ref().map(|_| x[sx::U]),
             slew_brake: m.slew_hyd.as_ref().map(|_| psi),
             zero_time: [0.0; 2],
+            releasing: [None; 2],
             last_inputs: PlantInputs::default(),
             tls_encoder_offset: s0 - x[sx::U],
             settling: true,
@@ -435,8 +439,8 @@ impl Data {
             luff_cmd: self.applied.luff,
             drum_speed: self.drum_speed,
             slew_speed: self.slew_speed,
-            tls_cmd: self.applied.tls,
-            slew_cmd: self.applied.slew,
+            tls_cmd: self.releasing[0].map_or(self.applied.tls, |r| r.0),
+            slew_cmd: self.releasing[1].map_or(self.applied.slew, |r| r.0),
             tls_brake: self.tls_brake,
             slew_brake: self.slew_brake,
         }
@@ -601,27 +605,72 @@ pub fn step_end(m: &Model, d: &mut Data) -> Result<()> {
     d.integrate(m, inp)
 }
 
-/// The holding brakes of the hydraulic drives follow the applied set points: released while a
-/// set point is non-zero, applied (anchored where the output is) once it has been zero for the
-/// brake's apply delay. Part of [`step_end`]; public for callers that integrate the plant
-/// themselves (the reference-integrator test).
+/// The holding brakes of the hydraulic drives follow the applied set points. A brake applies
+/// (anchored where the output is) once the set point has been zero for its apply delay. On a
+/// non-zero set point it is released in sequence: while it still carries more than
+/// `release_fraction` of its holding force, the valve gets the small pre-torque command in the
+/// direction the brake pushes, so the stalled motor's port pressurises and takes the load over;
+/// then (or after `release_timeout`) the brake opens and the set point acts. Without this, the
+/// port pressure that motor leakage let go while parked would let the load drop on release.
+/// An applied brake slips above its holding force (the anchor follows). Part of [`step_end`];
+/// public for callers that integrate the plant themselves (the reference-integrator test).
 pub fn update_brakes(m: &Model, d: &mut Data) {
     let dt = m.opt.dt;
-    for (k, (dr, sp, pos, anchor)) in [
-        (&m.tls_hyd, d.applied.tls, d.x[sx::U], &mut d.tls_brake),
-        (&m.slew_hyd, d.applied.slew, d.x[sx::PSI], &mut d.slew_brake),
+    for (k, (dr, sp, pos, vel, anchor)) in [
+        (
+            &m.tls_hyd,
+            d.applied.tls,
+            d.x[sx::U],
+            d.x[sx::U_D],
+            &mut d.tls_brake,
+        ),
+        (
+            &m.slew_hyd,
+            d.applied.slew,
+            d.x[sx::PSI],
+            d.x[sx::PSI_D],
+            &mut d.slew_brake,
+        ),
     ]
     .into_iter()
     .enumerate()
     {
         let Some(dr) = dr else { continue };
+        let b = &dr.brake;
         if sp != 0.0 {
             d.zero_time[k] = 0.0;
-            *anchor = None;
+            if let Some(a) = *anchor {
+                let carried = b.force(pos, vel, a);
+                // the pre-torque keeps the sign of the load the brake carried at the start;
+                // the brake opens when that load has gone (crossed zero or below the fraction)
+                let (cmd, t_rel) = d.releasing[k].unwrap_or((b.pretorque * carried.signum(), 0.0));
+                if carried.abs() <= b.release_fraction * b.holding
+                    || carried * cmd <= 0.0
+                    || t_rel >= b.release_timeout - 1e-12
+                {
+                    *anchor = None;
+                    d.releasing[k] = None;
+                } else {
+                    d.releasing[k] = Some((cmd, t_rel + dt));
+                }
+            } else {
+                d.releasing[k] = None;
+            }
         } else {
+            d.releasing[k] = None;
             d.zero_time[k] += dt;
-            if anchor.is_none() && d.zero_time[k] >= dr.brake.apply_delay - 1e-12 {
+            if anchor.is_none() && d.zero_time[k] >= b.apply_delay - 1e-12 {
                 *anchor = Some(pos);
+            }
+        }
+        // elasto-plastic: a load above the holding force slips the brake (the anchor follows
+        // once the spring carries tanh(2) = 96 % of the holding force)
+        if let Some(a) = anchor.as_mut() {
+            let slip = 2.0 * b.holding / b.stiffness;
+            if pos - *a > slip {
+                *a = pos - slip;
+            } else if *a - pos > slip {
+                *a = pos + slip;
             }
         }
     }

@@ -166,10 +166,8 @@ pub fn standard_views() -> Vec<View> {
                     vec![
                         Trace::new("Power total"),
                         Trace::new("Power pump").with_label("Luffing pump [{unit}]"),
-                        Trace::new("Power accumulator")
-                            .with_label("Luffing accumulators [{unit}]"),
-                        Trace::new("Power telescoping")
-                            .with_label("Telescoping drive [{unit}]"),
+                        Trace::new("Power accumulator").with_label("Luffing accumulators [{unit}]"),
+                        Trace::new("Power telescoping").with_label("Telescoping drive [{unit}]"),
                         Trace::new("Power slewing").with_label("Slewing drive [{unit}]"),
                     ],
                 ),

@@ -314,10 +314,14 @@ pub fn gangway(d: &Doc) -> Result<Gangway, FileError> {
             [v[0], v[1], v[2]]
         },
         tip_warning_fraction: fraction("tip_acceleration_warning_fraction")?,
-        tip_hysteresis: d.nonneg(
-            &format!("{k}.tip_acceleration_hysteresis"),
-            Dim::Dimensionless,
-        )?,
+        tip_hysteresis: {
+            let key = format!("{k}.tip_acceleration_hysteresis");
+            let h = d.nonneg(&key, Dim::Dimensionless)?;
+            if h >= 1.0 {
+                return Err(d.err(&key, "must be a fraction below 1 (0 = no hysteresis)"));
+            }
+            h
+        },
         supervisor: SupervisorParams {
             responses: Responses {
                 position: response("position_response")?,
@@ -858,6 +862,9 @@ fn hydraulic_drive(
             stiffness: d.pos(&format!("{k}.brake_stiffness"), k_dim)?,
             damping: d.nonneg(&format!("{k}.brake_damping"), d_dim)?,
             apply_delay: d.nonneg(&format!("{k}.brake_apply_delay"), Dim::Time)?,
+            release_fraction: d.pos(&format!("{k}.brake_release_fraction"), Dim::Dimensionless)?,
+            pretorque: d.pos(&format!("{k}.brake_pretorque"), Dim::Dimensionless)?,
+            release_timeout: d.nonneg(&format!("{k}.brake_release_timeout"), Dim::Time)?,
         },
     };
     Ok(hydraulic.then_some(drive))

@@ -175,30 +175,52 @@ fn low_supply_pressure_warns_alarms_and_stops() {
 }
 
 /// App. A table 10: the telescoping 100 % test runs at A·ω² = 3 m·(2π/18.85 s)² = 0.333 m/s²,
-/// just under the 0.359 m/s² allowable along the walkway; the hydraulic winch overshoots it at
-/// the stroke reversals (friction and compensator transitions excite the drum/rope mode):
-/// warnings above 80 %, alarms above 100 %, answered by the configured `warn` (no stop).
+/// just under the 0.359 m/s² allowable along the walkway. A sway of 1.8 m at 12 s (0.94 m/s,
+/// A·ω² = 0.49 m/s², faded in and out over 80 s) exceeds it: warnings above 80 %, alarms above 100 %, answered by the
+/// configured `warn` (no stop, no response logged).
 #[test]
 fn tip_acceleration_check_warns_and_alarms() {
-    let m = quayside_model("11100", |sc| sc.duration = 40.0);
+    let m = quayside_model("11100", |sc| {
+        sc.duration = 80.0;
+        // faded in and out as the App. A tests (tanh ramp, A = 50/t_max, B = π)
+        sc.excitation = Excitation::Sines {
+            sines: vec![Sine {
+                dof: 1,
+                amplitude: 1.8,
+                period: 12.0,
+                phase: 0.0,
+            }],
+            ramp: Some(gw_core::motion::TanhRamp {
+                a: 50.0 / 80.0,
+                b: std::f64::consts::PI,
+                t_max: 80.0,
+            }),
+        };
+    });
     assert_eq!(m.plc.supervisor.responses.tip_acceleration, Action::Warn);
+    let a_sine = 1.8 * (2.0 * std::f64::consts::PI / 12.0f64).powi(2);
     let mut a_max: f64 = 0.0;
+    // the peak of the steady part, between the ramps
     let d = run(&m, 23, |_, o| {
-        if o.time > 1.0 {
+        if (20.0..60.0).contains(&o.time) {
             a_max = a_max.max(o.tip_motion.acc_walkway[0].abs())
         }
     });
     let ev = levels(&d, Signal::TipAccelerationX);
     let lim = m.plc.safety.tip_acceleration[0];
-    let warn = ev
-        .iter()
-        .find(|e| e.1 == Level::Warning)
-        .expect("a warning");
-    assert!(warn.2.abs() > 0.8 * lim && warn.2.abs() <= lim);
+    // a warning raised from normal lies between 80 % and 100 % (one falling back from an alarm
+    // may lie lower: hysteresis)
+    assert!(
+        ev.iter()
+            .any(|e| e.1 == Level::Warning && e.2.abs() > 0.8 * lim && e.2.abs() <= lim),
+        "{ev:?}"
+    );
     let alarm = ev.iter().find(|e| e.1 == Level::Alarm).expect("an alarm");
     assert!(alarm.2.abs() > lim);
-    assert!(a_max > 0.9 * 0.333 && a_max < 2.0 * lim, "peak {a_max}");
-    // `warn` acts on nothing: no response is logged
+    assert!(
+        a_max > 0.95 * a_sine && a_max < 1.5 * a_sine,
+        "peak {a_max}, sine {a_sine}"
+    );
     assert!(d.plc.safety.responses.is_empty());
     assert_eq!(d.plc.supervisor.mode, Mode::Normal);
     assert!(d.plc.log.amc_active);

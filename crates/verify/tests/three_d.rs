@@ -77,8 +77,10 @@ fn three_d_model_reduces_to_two_d_without_slewing_and_out_of_plane_motion() {
 }
 
 /// 100 % set point: the telescoping drive runs at its 1 m/s and the slewing drive at its
-/// 0.5 rpm = 3°/s (fig. 1.10: −0 % / +5 %), each from the valve's compensated flow through the
-/// motor displacement and gear ratio (docs/model.md §Telescoping and slewing drives).
+/// 0.5 rpm = 3°/s (fig. 1.10 asks −0 % / +5 %; the valves are sized 1-2 % above the motors'
+/// flow, so the mean speed is allowed 1 % below for the motor leakage), each from the valve's
+/// compensated flow through the motor displacement and gear ratio (docs/model.md §Telescoping
+/// and slewing drives).
 #[test]
 fn drives_reach_their_rated_speed_at_full_set_point() {
     let m = quayside_model("12100", |sc| {
@@ -238,7 +240,6 @@ fn six_dof_offshore_run_keeps_the_3d_tip_error_small() {
     for (k, share) in e.iter().map(|x| x / tot).enumerate() {
         assert!(share > 0.02 && share < 0.95, "drive {k}: share {share}");
     }
-    let _ = signals::outputs;
 }
 
 /// The heave test (14100: 1.5 m heave at 1 m/s on the MRU, 10° luffing, 500 kg hook load) is
@@ -351,7 +352,12 @@ fn six_dof_offshore_amc_off_tip_is_the_rigid_body_transform() {
     let r_e = Vector3::from(m.plc.equipment_point);
     let mut worst: f64 = 0.0;
     let mut largest: f64 = 0.0;
+    let q0 = [m.initial.luff, m.initial.stroke, m.initial.slew];
+    let mut drift = [0.0f64; 3];
     run(&m, 50, |d, o| {
+        for (k, i) in [sx::THETA, sx::S, sx::PSI].iter().enumerate() {
+            drift[k] = drift[k].max((d.x[*i] - q0[k]).abs());
+        }
         let Some(r) = d.plc.ref_point else { return };
         let tip_v = r_e
             + gw_core::mechanics::rot_z(d.x[sx::PSI]) * m.mech.tip_s(d.x[sx::THETA], d.x[sx::S]);
@@ -378,6 +384,12 @@ fn six_dof_offshore_amc_off_tip_is_the_rigid_body_transform() {
     assert!(
         largest > 0.5,
         "the vessel motion moves the tip by {largest} m"
+    );
+    // valves closed and brakes applied: the joints only deflect elastically (oil columns,
+    // ropes, brakes) under the vessel's accelerations
+    assert!(
+        drift[0] < 1e-3 && drift[1] < 5e-3 && drift[2] < 1e-3,
+        "joints drifted by {drift:?} (rad, m, rad)"
     );
     assert!(
         worst < 1e-9,

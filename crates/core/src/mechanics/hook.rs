@@ -4,13 +4,18 @@
 //! are states in inertial axes G (the global frame; on the quayside the still pedestal's frame):
 //!
 //! ```text
-//! m·r̈_h = T·(p_t − r_h)/l − m·g·e_z,   l = |p_t − r_h|,   T = EA·ε⁺ + c·ε̇ (ropes.rs)
+//! m·r̈_h = T·(p_t − r_h)/l − m·g·e_z,   l = |p_t − r_h|,   T = EA·ε⁺ + c·l̇ (ropes.rs)
 //! ```
 //!
 //! with p_t the physical tip position. The rope pulls the tip with `−T·(p_t − r_h)/l`; in the
 //! gangway's equations this point force enters as the generalized forces
 //! `Q_j = F_V · ∂r_t/∂q_j` (F in vessel axes, r_t the tip in vessel coordinates, q = ψ, θ, s).
 //! A rigid rope and a still tip give the pendulum period `2π·√(l/g)`, which a test checks.
+//!
+//! Assumptions: only the hanging part of the rope acts on the tip; the part running back along
+//! the boom to the hoisting winch (it would pull the tip toward the winch with about T/2 for
+//! two falls, ≈ 5 kN for 1000 kg) is not modelled, and the hanging length does not change when
+//! the telescope moves (the hoisting winch is idle). No hook-deck contact.
 
 use serde::{Deserialize, Serialize};
 

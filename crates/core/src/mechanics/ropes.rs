@@ -6,7 +6,7 @@
 //! With drum payout u (rope reeled in on the rear side, paid out on the front side) and stroke
 //! s, the geometric lengths are `l_f = l_f0 + s`, `l_r = l_r0 − s` and the unstretched lengths
 //! `L_f = L_f0 + u`, `L_r = L_r0 − u`, with `L_0 = l_0/(1 + T₀/EA)` so that both ropes carry the
-//! pretension T₀ at s = u = 0. Tension `T = EA·ε⁺ + c·ε̇·[taut]` with strain `ε = (l − L)/L`.
+//! pretension T₀ at s = u = 0. Tension `T = EA·ε⁺ + c·l̇·[taut]` with strain `ε = (l − L)/L`.
 //! The net force on the telescope along +s is `T_r − T_f`; the drum delivers `(T_r − T_f)·u̇`.
 
 use crate::hydraulics::orifice::smoothstep;
@@ -32,7 +32,7 @@ const SLACK_BAND: f64 = 1e-6;
 
 /// Tension [N] of a tension-only rope of axial stiffness `ea` [N] and damping `damping`
 /// [N·s/m] at geometric length `l` [m], unstretched length `big_l` [m] and stretch rate `rate`
-/// [m/s]: `EA·ε⁺ + c·ε̇·[taut]`, with a C¹ positive part (exact above +band, quadratic blend on
+/// [m/s]: `EA·ε⁺ + c·l̇·[taut]` (c in N·s/m on the stretch rate), with a C¹ positive part (exact above +band, quadratic blend on
 /// ±band, zero below −band) and the damping faded in over the band.
 pub fn rope_tension(ea: f64, damping: f64, l: f64, big_l: f64, rate: f64) -> f64 {
     let e = (l - big_l) / big_l;
