@@ -396,3 +396,33 @@ fn six_dof_offshore_amc_off_tip_is_the_rigid_body_transform() {
         "tip error differs from the rigid-body transform by {worst} m"
     );
 }
+
+/// Fluid mass and hydraulic energy balance with the drives moving (telescoping 100 % and
+/// slewing 100 %, 20 s each): the supplies' energy (the drive power packs as fixed-pressure
+/// nodes, `ṁ·h(p)`) equals the motors' shaft work T·ω plus the losses plus the change of the
+/// stored elastic energy, and fluid mass matches the integrated boundary flows.
+#[test]
+fn drive_circuits_conserve_mass_and_energy() {
+    for id in ["11100", "12100"] {
+        let m = quayside_model(id, |sc| sc.duration = 20.0);
+        let mut last = (0.0, 0.0);
+        let d = run(&m, 1, |d, o| {
+            signals::audit(d, o);
+            last = (o.fluid_mass, o.stored_energy);
+        });
+        let a = &d.audit;
+        let dm = last.0 - d.mass0;
+        assert!(
+            (dm - a.tank_mass).abs() < 1e-3 * a.tank_mass.abs().max(1.0),
+            "{id}: Δm {dm} kg vs boundaries {} kg",
+            a.tank_mass
+        );
+        let input = a.pump + a.accumulator;
+        let output = a.work + a.losses + (last.1 - d.stored0);
+        assert!(input > 1e5, "{id}: the drives move: {input} J");
+        assert!(
+            (input - output).abs() / input < 2e-3,
+            "{id}: in {input} J, out {output} J"
+        );
+    }
+}
