@@ -1003,6 +1003,56 @@ pub fn visit(
             tm.acc_walkway[k],
         );
     }
+    // the other frames of the same tip motion
+    let frames: [(&str, &str, &'static str, &'static str, &[f64; 3]); 4] = [
+        (
+            "Tip velocity walkway",
+            "tip_vel_w",
+            "m/s",
+            "physical tip velocity, walkway axes",
+            &tm.vel_walkway,
+        ),
+        (
+            "Tip acc",
+            "tip_acc_",
+            "m/s2",
+            "physical tip acceleration, global axes",
+            &tm.acc_global,
+        ),
+        (
+            "Tip velocity vessel",
+            "tip_vel_v",
+            "m/s",
+            "tip velocity relative to the vessel, vessel axes (the joints' motion)",
+            &tm.vel_vessel,
+        ),
+        (
+            "Tip acc vessel",
+            "tip_acc_v",
+            "m/s2",
+            "tip acceleration relative to the vessel, vessel axes (the joints' motion)",
+            &tm.acc_vessel,
+        ),
+    ];
+    for (name, key, unit, desc, v) in frames {
+        for (k, ax) in ["x", "y", "z"].iter().enumerate() {
+            // global axes in capitals, as the other global columns (Tip X, Tip velocity X)
+            let shown = if name == "Tip acc" {
+                ax.to_uppercase()
+            } else {
+                ax.to_string()
+            };
+            s(
+                &format!("{name} {shown}"),
+                &format!("{key}{ax}"),
+                unit,
+                unit,
+                1.0,
+                desc,
+                v[k],
+            );
+        }
+    }
     for (k, ax) in ["X", "Y", "Z"].iter().enumerate() {
         s(
             &format!("Hook {ax}"),
