@@ -426,3 +426,66 @@ fn drive_circuits_conserve_mass_and_energy() {
         );
     }
 }
+
+/// tip.rs: the reported tip velocity and acceleration are the time derivatives of the tip
+/// position, checked by central differences over 20 ms on the 6-DOF offshore run: relative to
+/// the vessel with AMC on (the joints move), and in global axes with AMC off (the vessel moves
+/// the tip). The differences' own error is a few % at the drives' few-hertz ringing.
+#[test]
+fn tip_velocity_and_acceleration_are_derivatives_of_the_position() {
+    use nalgebra::Vector3;
+    type S = (Vector3<f64>, Vector3<f64>, Vector3<f64>);
+    let check = |amc: bool| {
+        let m = scenario_model("scenarios/offshore_6dof.toml", |sc| {
+            sc.duration = 30.0;
+            sc.amc = amc;
+        });
+        let mut samples: Vec<S> = Vec::new();
+        run(&m, 20, |_, o| {
+            let tm = &o.tip_motion;
+            samples.push(if amc {
+                (
+                    Vector3::from(tm.vessel),
+                    Vector3::from(tm.vel_vessel),
+                    Vector3::from(tm.acc_vessel),
+                )
+            } else {
+                let pose = gw_core::tip::physical_pose(&m, o.time);
+                let p = pose.point(
+                    &Vector3::from(tm.vessel),
+                    &Vector3::from(m.plc.mru_point),
+                    &Vector3::from(m.plc.equipment_point),
+                );
+                (
+                    p,
+                    Vector3::from(tm.vel_global),
+                    Vector3::from(tm.acc_global),
+                )
+            });
+        });
+        let h = 20.0 * m.opt.dt;
+        let (mut ev, mut ea, mut vmax, mut amax): (f64, f64, f64, f64) = (0.0, 0.0, 0.0, 0.0);
+        for w in samples.windows(3).skip(5) {
+            let v = (w[2].0 - w[0].0) / (2.0 * h);
+            let a = (w[2].0 - 2.0 * w[1].0 + w[0].0) / (h * h);
+            ev = ev.max((v - w[1].1).norm());
+            ea = ea.max((a - w[1].2).norm());
+            vmax = vmax.max(w[1].1.norm());
+            amax = amax.max(w[1].2.norm());
+        }
+        assert!(
+            vmax > 0.1 && amax > 0.1,
+            "amc {amc}: the tip moves: {vmax} m/s, {amax} m/s²"
+        );
+        assert!(
+            ev < 0.01 * vmax,
+            "amc {amc}: velocity off by {ev} m/s (peak {vmax})"
+        );
+        assert!(
+            ea < 0.1 * amax,
+            "amc {amc}: acceleration off by {ea} m/s² (peak {amax})"
+        );
+    };
+    check(true);
+    check(false);
+}
