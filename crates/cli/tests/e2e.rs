@@ -356,6 +356,67 @@ quayside_tests! {
     quayside_13100: "13100", true;
 }
 
+/// The 3-D tests from the command line: slewing 100 % (hydraulic slewing drive) and heave
+/// 100 % (luffing and telescoping together, hook pendulum): they run, compensate to centimetres,
+/// log the App. B slewing and telescoping pressures and the hook, and the summary splits the
+/// energy over the drives that work.
+#[test]
+fn quayside_slewing_and_heave_tests_from_the_cli() {
+    for (id, moving) in [("12100", "slewing"), ("14100", "telescoping")] {
+        let tmp = tempfile::tempdir().unwrap();
+        let out = tmp.path().join(id);
+        assert_ok(
+            &gangway(&["quayside", id, "--out", p(&out), "--quiet", "--no-plots"]),
+            id,
+        );
+        let s = summary(&out);
+        let f = |k: &str| s[k].as_f64().unwrap_or_else(|| panic!("{id}: `{k}`"));
+        assert!(
+            f("tip_error_max_m") < 0.05,
+            "{id}: {}",
+            f("tip_error_max_m")
+        );
+        assert!(f(&format!("energy_share_{moving}")) > 0.05, "{id}: {s:?}");
+        let shares =
+            f("energy_share_luffing") + f("energy_share_telescoping") + f("energy_share_slewing");
+        assert!((shares - 1.0).abs() < 1e-3, "{id}: shares sum to {shares}");
+        assert_eq!(s["supervisor_mode"], "normal", "{id}");
+        let log = Log::read(&out.join("log.csv"));
+        for c in [
+            "SL CCW press [bar]",
+            "SL CW press [bar]",
+            "TLS out press [bar]",
+            "Hook Z [m]",
+        ] {
+            assert!(!log.col(c).is_empty(), "{id}: {c}");
+        }
+        if id == "12100" {
+            // slewing ±6° about the over-side 90°
+            let slew = log.col("Slew angle [deg]");
+            let (lo, hi) = slew
+                .iter()
+                .fold((f64::MAX, f64::MIN), |a, &v| (a.0.min(v), a.1.max(v)));
+            assert!(
+                (lo - 84.0).abs() < 0.5 && (hi - 96.0).abs() < 0.5,
+                "{lo}..{hi}"
+            );
+            // the slewing motors work against the inertia: pressure differences appear
+            let dp = log
+                .col("SL CCW press [bar]")
+                .iter()
+                .zip(log.col("SL CW press [bar]"))
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max);
+            assert!(dp > 10.0, "slewing Δp {dp} bar");
+        } else {
+            // the 500 kg hook hangs from the tip: rope tension about its weight
+            let t = log.col("Hoist rope tension [kN]");
+            let mean = t.iter().sum::<f64>() / t.len() as f64;
+            assert!((mean - 4.905).abs() < 0.2, "rope tension {mean} kN");
+        }
+    }
+}
+
 #[test]
 fn tests_command_lists_the_whole_catalogue() {
     let o = gangway(&["tests"]);
