@@ -37,6 +37,8 @@ pub struct PlantInputs {
     pub tls_brake: Option<f64>,
     /// Slewing brake anchor [rad]; `None` = released.
     pub slew_brake: Option<f64>,
+    /// The vessel held still (settling phase): its pose without velocities and accelerations.
+    pub still_base: bool,
 }
 
 /// Work space of the plant's right-hand side: one hydraulic scratch per circuit.
@@ -205,7 +207,11 @@ pub fn rhs(
     let (base, pose) = match mech.base_cache {
         Some((tc, b, p)) if tc == t => (b, p),
         _ => {
-            let p = crate::tip::physical_pose(m, t);
+            let mut p = crate::tip::physical_pose(m, t);
+            if inp.still_base {
+                p.eta_d = [0.0; 6];
+                p.eta_dd = [0.0; 6];
+            }
             let b = pose_base_motion(m, &p);
             mech.base_cache = Some((t, b, p));
             (b, p)
@@ -422,6 +428,8 @@ impl Data {
             let inp = d.plant_inputs();
             d.integrate(m, inp)?;
         }
+        // the cached base of the settling phase is the still one: forget it
+        d.mech.base_cache = None;
         d.step = 0;
         d.time = 0.0;
         d.settling = false;
@@ -443,6 +451,7 @@ impl Data {
             slew_cmd: self.releasing[1].map_or(self.applied.slew, |r| r.0),
             tls_brake: self.tls_brake,
             slew_brake: self.slew_brake,
+            still_base: self.settling,
         }
     }
 
@@ -508,7 +517,7 @@ impl Data {
         let dt = m.opt.dt;
         let hyd = &mut self.hyd;
         let mech = &mut self.mech;
-        // the settling phase holds the vessel at its t = 0 pose
+        // the settling phase holds the vessel still at its t = 0 pose (`still_base`)
         let frozen = self.settling;
         let mut f = |tt: f64, x: &[f64], dx: &mut [f64]| {
             let tt = if frozen { 0.0 } else { tt };
