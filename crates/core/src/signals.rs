@@ -197,56 +197,35 @@ pub fn outputs(m: &Model, d: &mut Data) -> Outputs {
         stored_energy: d.stored_energy(m),
         ..Default::default()
     };
-    if let Some(hk) = &m.hook {
+    if m.hook.is_some() {
         let k = m.hook_state;
-        let r_h = Vector3::new(x[k], x[k + 1], x[k + 2]);
-        let v_h = Vector3::new(x[k + 3], x[k + 4], x[k + 5]);
-        let pose = crate::tip::physical_pose(m, d.time);
-        let tip_v = Vector3::from(o.tip_motion.vessel);
-        let p_t = pose.point(&tip_v, &r_c, &r_e);
-        let dvec = p_t - r_h;
-        let l = dvec.norm().max(1e-9);
-        let v_t = Vector3::from(o.tip_motion.vel_global);
-        o.hook_pos = r_h.into();
-        o.hook_tension = hk.tension(l, dvec.dot(&(v_t - v_h)) / l);
-        o.hook_swing = (dvec.z / l).clamp(-1.0, 1.0).acos();
+        o.hook_pos = [x[k], x[k + 1], x[k + 2]];
+        o.hook_tension = aux.hook_tension;
+        o.hook_swing = aux.hook_swing;
     }
-    for (ci, (cc, hh)) in d.circuit_results(m).enumerate() {
+    for (cc, hh) in d.circuit_results(m) {
         o.tank_outflow += hh.tank_outflow;
         o.p_work += hh.work_power;
         // an ideal pressure supply (fixed-pressure boundary) counts as a pump
         o.p_pumps += hh.boundary_power;
-        let mut src = hh.boundary_power;
         for (f, e) in hh.elem.iter().zip(&cc.elements) {
             o.p_loss += f.loss;
-            src += f.source;
             match e {
                 Element::Pump(_) => o.p_pumps += f.source,
                 Element::Accumulator(_) => o.p_accs += f.source,
                 _ => {}
             }
         }
-        if ci == 0 {
-            continue;
-        }
-        // drive circuits: pump + accumulator power drawn, and the App. B pressures
-        let tls = ci == 1 && m.tls_hyd.is_some();
-        let dr = if tls {
-            m.tls_hyd.as_ref()
-        } else {
-            m.slew_hyd.as_ref()
-        };
+    }
+    // hydraulic drives: the power their circuit's sources deliver, and the App. B pressures
+    for (dr, hh, power, press) in [
+        (&m.tls_hyd, &d.hyd.tls, &mut o.p_tls, &mut o.tls_press),
+        (&m.slew_hyd, &d.hyd.slew, &mut o.p_slew, &mut o.slew_press),
+    ] {
         if let Some(dr) = dr {
             let r = &dr.roles;
-            let press = [hh.p[r.supply], hh.p[r.port_a], hh.p[r.port_b]];
-            debug_assert!(std::ptr::eq(cc, &dr.circuit));
-            if tls {
-                o.p_tls = src;
-                o.tls_press = press;
-            } else {
-                o.p_slew = src;
-                o.slew_press = press;
-            }
+            *power = hh.elem.iter().fold(hh.boundary_power, |a, f| a + f.source);
+            *press = [hh.p[r.supply], hh.p[r.port_a], hh.p[r.port_b]];
         }
     }
     for (ei, e) in c.elements.iter().enumerate() {

@@ -71,11 +71,29 @@ impl Model {
     }
 }
 
-/// Generalized force of a hydraulic drive on its output coordinate at rate `v` [N or N·m]:
-/// motor torque through the gear ratio, less the drive-train loss `(1 − η)·|F|` as a smoothed
+/// Evaluates a hydraulic drive's circuit with its motor turning at `ratio·v` and returns the
+/// generalized force on its output coordinate at position `x`, rate `v` [N or N·m]: motor
+/// torque through the gear ratio, less the drive-train loss `(1 − η)·|F|` as a smoothed
 /// Coulomb friction, the output friction, and the brake when applied.
+#[allow(clippy::too_many_arguments)] // drive, plant state, output, commands, brake, scratch, dx
 #[inline]
-fn drive_force(dr: &HydraulicDrive, h: &HydScratch, x: f64, v: f64, brake: Option<f64>) -> f64 {
+fn drive_force(
+    dr: &HydraulicDrive,
+    state: &[f64],
+    x: f64,
+    v: f64,
+    commands: &[f64],
+    brake: Option<f64>,
+    h: &mut HydScratch,
+    dx: &mut [f64],
+    audit: bool,
+) -> f64 {
+    let inputs = HydInputs {
+        actuator_pos: &[0.0],
+        actuator_vel: &[dr.ratio * v],
+        commands,
+    };
+    dr.circuit.eval(state, &inputs, h, dx, audit);
     let f_motor = dr.ratio * dr.circuit.motor_torque(h, dr.roles.motor);
     let mesh = -(1.0 - dr.efficiency) * f_motor.abs() * (v / dr.friction.v_smooth).tanh();
     let f_brake = brake.map_or(0.0, |a| dr.brake.force(x, v, a));
@@ -99,6 +117,10 @@ pub struct PlantAux {
     pub tls_force: f64,
     /// Torque of the hydraulic slewing drive on the slew joint [N·m].
     pub slew_torque: f64,
+    /// Hoist rope tension [N] (0 without a hook).
+    pub hook_tension: f64,
+    /// Hoist rope angle from the vertical [rad].
+    pub hook_swing: f64,
 }
 
 /// The base motion the gangway feels at time `t` [s]: still on the quayside, the excitation's
@@ -130,6 +152,8 @@ pub fn rhs(
     mech: &mut MechWork,
     audit: bool,
 ) -> PlantAux {
+    // the settling phase holds the vessel still at its t = 0 pose (rates zeroed below)
+    let t = if inp.still_base { 0.0 } else { t };
     let mp = &m.mech;
     let (th, thd, s, sd, u, psi, psid) = (
         x[sx::THETA],
@@ -168,37 +192,23 @@ pub fn rhs(
     dx[sx::U] = ud;
     dx[sx::U_D] = 0.0;
     if let Some(dr) = &m.tls_hyd {
-        let w = dr.ratio * ud;
-        dr.circuit.eval(
-            x,
-            &HydInputs {
-                actuator_pos: &[0.0],
-                actuator_vel: &[w],
-                commands: &cmds,
-            },
-            &mut hyd.tls,
-            dx,
-            audit,
-        );
-        tls_force = drive_force(dr, &hyd.tls, u, ud, inp.tls_brake);
+        tls_force = drive_force(dr, x, u, ud, &cmds, inp.tls_brake, &mut hyd.tls, dx, audit);
         // drum: reflected inertia × ü = drive force − net rope pull (ropes.rs)
         dx[sx::U_D] = (tls_force - (tr - tf)) / dr.inertia;
     }
     let mut slew_torque = 0.0;
     if let Some(dr) = &m.slew_hyd {
-        let w = dr.ratio * psid;
-        dr.circuit.eval(
+        slew_torque = drive_force(
+            dr,
             x,
-            &HydInputs {
-                actuator_pos: &[0.0],
-                actuator_vel: &[w],
-                commands: &cmds,
-            },
+            psi,
+            psid,
+            &cmds,
+            inp.slew_brake,
             &mut hyd.slew,
             dx,
             audit,
         );
-        slew_torque = drive_force(dr, &hyd.slew, psi, psid, inp.slew_brake);
     }
     let mut q_s =
         tr - tf + mp.tls_friction.force(sd) + mp.tls_stop.force(s, sd, 0.0, mp.stroke_max);
@@ -219,6 +229,7 @@ pub fn rhs(
     };
     // the hook's generalized force on the slew joint (kept apart from the drive's torque)
     let mut q_hook_slew = 0.0;
+    let (mut hook_tension, mut hook_swing) = (0.0, 0.0);
     if let Some(hk) = &m.hook {
         // the hook pendulum (mechanics/hook.rs): rope force on the hook and on the tip
         let k = m.hook_state;
@@ -234,6 +245,7 @@ pub fn rhs(
         let l = dvec.norm().max(1e-9);
         let e = dvec / l;
         let tension = hk.tension(l, e.dot(&(v_t - v_h)));
+        (hook_tension, hook_swing) = (tension, e.z.clamp(-1.0, 1.0).acos());
         let a_h = e * (tension / hk.mass) - Vector3::z() * m.gravity;
         for j in 0..3 {
             dx[k + j] = v_h[j];
@@ -278,6 +290,8 @@ pub fn rhs(
         ropes: (tf, tr),
         tls_force,
         slew_torque,
+        hook_tension,
+        hook_swing,
     }
 }
 
@@ -517,10 +531,7 @@ impl Data {
         let dt = m.opt.dt;
         let hyd = &mut self.hyd;
         let mech = &mut self.mech;
-        // the settling phase holds the vessel still at its t = 0 pose (`still_base`)
-        let frozen = self.settling;
         let mut f = |tt: f64, x: &[f64], dx: &mut [f64]| {
-            let tt = if frozen { 0.0 } else { tt };
             rhs(m, &inp, tt, x, dx, hyd, mech, false);
         };
         solver::step(
