@@ -31,3 +31,32 @@ pub fn run(m: &Model, every: u64, mut each: impl FnMut(&mut Data, &Outputs)) -> 
     }
     d
 }
+
+/// Mass and energy books of a run of `m`, every step audited (`signals::audit`).
+#[derive(Clone, Copy, Debug)]
+pub struct Balance {
+    /// Change of the fluid mass in all circuits [kg].
+    pub mass_change: f64,
+    /// Mass drawn from the boundary (tank, supply) nodes [kg].
+    pub boundary_mass: f64,
+    /// Energy the pumps, accumulators and ideal supplies delivered [J].
+    pub input: f64,
+    /// Actuator work + losses + change of the stored elastic energy [J].
+    pub output: f64,
+}
+
+/// Runs `m` to its duration, auditing every step, and returns its mass and energy books.
+pub fn balance(m: &Model) -> Balance {
+    let mut last = (0.0, 0.0);
+    let d = run(m, 1, |d, o| {
+        signals::audit(d, o);
+        last = (o.fluid_mass, o.stored_energy);
+    });
+    let a = &d.audit;
+    Balance {
+        mass_change: last.0 - d.mass0,
+        boundary_mass: a.tank_mass,
+        input: a.pump + a.accumulator,
+        output: a.work + a.losses + (last.1 - d.stored0),
+    }
+}

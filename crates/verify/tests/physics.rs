@@ -6,7 +6,7 @@ use gw_core::hydraulics::{Circuit, Element, HydInputs};
 use gw_core::mechanics::BaseMotion;
 use gw_core::model::sx;
 use gw_core::solver::{self, NewtonOptions, SolverState};
-use gw_core::{signals, Data};
+use gw_core::Data;
 use gw_verify::{quayside_model, run};
 
 const DEG: f64 = std::f64::consts::PI / 180.0;
@@ -381,20 +381,13 @@ fn valve_spool_step_response() {
 #[test]
 fn conservation_of_mass_and_energy_13100() {
     let m = quayside_model("13100", |sc| sc.duration = 20.0);
-    let mut last = (0.0, 0.0);
-    let d = run(&m, 1, |d, o| {
-        signals::audit(d, o);
-        last = (o.fluid_mass, o.stored_energy);
-    });
-    let a = &d.audit;
-    let dm = last.0 - d.mass0;
-    let tank = a.tank_mass;
+    let b = gw_verify::balance(&m);
+    let (dm, tank) = (b.mass_change, b.boundary_mass);
     assert!(
         (dm - tank).abs() < 1e-3 * tank.abs().max(1.0),
         "Δm {dm} kg vs tank {tank} kg"
     );
-    let input = a.pump + a.accumulator;
-    let output = a.work + a.losses + (last.1 - d.stored0);
+    let (input, output) = (b.input, b.output);
     assert!(input > 1e6, "the test moves the boom: {input} J");
     assert!(
         (input - output).abs() / input < 2e-3,

@@ -405,20 +405,13 @@ fn six_dof_offshore_amc_off_tip_is_the_rigid_body_transform() {
 fn drive_circuits_conserve_mass_and_energy() {
     for id in ["11100", "12100"] {
         let m = quayside_model(id, |sc| sc.duration = 20.0);
-        let mut last = (0.0, 0.0);
-        let d = run(&m, 1, |d, o| {
-            signals::audit(d, o);
-            last = (o.fluid_mass, o.stored_energy);
-        });
-        let a = &d.audit;
-        let dm = last.0 - d.mass0;
+        let b = gw_verify::balance(&m);
+        let (dm, tank) = (b.mass_change, b.boundary_mass);
         assert!(
-            (dm - a.tank_mass).abs() < 1e-3 * a.tank_mass.abs().max(1.0),
-            "{id}: Δm {dm} kg vs boundaries {} kg",
-            a.tank_mass
+            (dm - tank).abs() < 1e-3 * tank.abs().max(1.0),
+            "{id}: Δm {dm} kg vs boundaries {tank} kg"
         );
-        let input = a.pump + a.accumulator;
-        let output = a.work + a.losses + (last.1 - d.stored0);
+        let (input, output) = (b.input, b.output);
         assert!(input > 1e5, "{id}: the drives move: {input} J");
         assert!(
             (input - output).abs() / input < 2e-3,
