@@ -2,7 +2,7 @@
 
 use crate::doc::{Doc, FileError};
 use crate::units::Dim;
-use gw_core::control::safety::Action;
+use gw_core::control::safety::{Action, SafetyLimits};
 use gw_core::control::supervisor::{Responses, SupervisorParams};
 use gw_core::fluid::Fluid;
 use gw_core::hydraulics::{
@@ -40,16 +40,11 @@ pub struct ControllerDefaults {
     pub tls_limits: [f64; 2],
     /// Slewing working limits relative to the slew angle at the reference lock [rad].
     pub slew_limits: [f64; 2],
-    /// Luffing alarm limits in personnel transfer mode [rad].
-    pub luff_alarm_ptm: [f64; 2],
-    /// Luffing alarm limits in crane hook mode [rad].
+    /// Alarm limits (luffing: personnel transfer mode), warning margins, supply, MRU and tip
+    /// acceleration checks, as the PLC takes them.
+    pub safety: SafetyLimits,
+    /// Luffing alarm limits in crane hook mode [rad] (replace `safety.luff` in that mode).
     pub luff_alarm_chm: [f64; 2],
-    /// Telescoping alarm limits [m].
-    pub tls_alarm: [f64; 2],
-    /// Slewing alarm limits relative to the lock [rad].
-    pub slew_alarm: [f64; 2],
-    /// Warning margins (luffing [rad], telescoping [m], slewing [rad]).
-    pub warn_margin: [f64; 3],
     /// Low-speed zone widths before the working limits (luffing [rad], telescoping [m],
     /// slewing [rad]).
     pub zone: [f64; 3],
@@ -59,18 +54,6 @@ pub struct ControllerDefaults {
     pub max_setpoint: [f64; 3],
     /// Set-point rate limits (luff, tls, slew) [1/s].
     pub max_rate: [f64; 3],
-    /// Supply pressure warning threshold [Pa].
-    pub supply_warning: f64,
-    /// Supply pressure alarm threshold [Pa].
-    pub supply_alarm: f64,
-    /// MRU invalid time before the alarm [s].
-    pub mru_timeout: f64,
-    /// Allowable tip accelerations in walkway x, y, z [m/s²].
-    pub tip_acceleration: [f64; 3],
-    /// Tip acceleration warning fraction [-].
-    pub tip_warning_fraction: f64,
-    /// Tip acceleration level hysteresis fraction [-].
-    pub tip_hysteresis: f64,
     /// Automatic responses (set points ramp time [s], retract set point [-], stroke [m]).
     pub supervisor: SupervisorParams,
 }
@@ -277,15 +260,37 @@ pub fn gangway(d: &Doc) -> Result<Gangway, FileError> {
         luff_limits: lim("luffing_limits", Dim::Angle)?,
         tls_limits: lim("telescoping_limits", Dim::Length)?,
         slew_limits: lim("slewing_limits", Dim::Angle)?,
-        luff_alarm_ptm: lim("luffing_alarm_ptm", Dim::Angle)?,
         luff_alarm_chm: lim("luffing_alarm_chm", Dim::Angle)?,
-        tls_alarm: lim("telescoping_alarm", Dim::Length)?,
-        slew_alarm: lim("slewing_alarm", Dim::Angle)?,
-        warn_margin: [
-            d.pos(&format!("{k}.luffing_warning_margin"), Dim::Angle)?,
-            d.pos(&format!("{k}.telescoping_warning_margin"), Dim::Length)?,
-            d.pos(&format!("{k}.slewing_warning_margin"), Dim::Angle)?,
-        ],
+        safety: SafetyLimits {
+            luff: lim("luffing_alarm_ptm", Dim::Angle)?,
+            tls: lim("telescoping_alarm", Dim::Length)?,
+            slew: lim("slewing_alarm", Dim::Angle)?,
+            warn_margin: [
+                d.pos(&format!("{k}.luffing_warning_margin"), Dim::Angle)?,
+                d.pos(&format!("{k}.telescoping_warning_margin"), Dim::Length)?,
+                d.pos(&format!("{k}.slewing_warning_margin"), Dim::Angle)?,
+            ],
+            supply_warning: d.nonneg(&format!("{k}.supply_warning"), Dim::Pressure)?,
+            supply_alarm: d.nonneg(&format!("{k}.supply_alarm"), Dim::Pressure)?,
+            mru_timeout: d.nonneg(&format!("{k}.mru_timeout"), Dim::Time)?,
+            tip_acceleration: {
+                let key = format!("{k}.tip_acceleration_allowable");
+                let v = d.vec(&key, Dim::Acceleration, 3)?;
+                if v.iter().any(|&a| a <= 0.0) {
+                    return Err(d.err(&key, "allowable accelerations must be positive"));
+                }
+                [v[0], v[1], v[2]]
+            },
+            tip_warning_fraction: fraction("tip_acceleration_warning_fraction")?,
+            tip_hysteresis: {
+                let key = format!("{k}.tip_acceleration_hysteresis");
+                let h = d.nonneg(&key, Dim::Dimensionless)?;
+                if h >= 1.0 {
+                    return Err(d.err(&key, "must be a fraction below 1 (0 = no hysteresis)"));
+                }
+                h
+            },
+        },
         zone: [
             d.nonneg(&format!("{k}.luffing_low_speed_zone"), Dim::Angle)?,
             d.nonneg(&format!("{k}.telescoping_low_speed_zone"), Dim::Length)?,
@@ -302,26 +307,6 @@ pub fn gangway(d: &Doc) -> Result<Gangway, FileError> {
             d.pos(&format!("{k}.telescoping_max_rate"), Dim::PerSecond)?,
             d.pos(&format!("{k}.slewing_max_rate"), Dim::PerSecond)?,
         ],
-        supply_warning: d.nonneg(&format!("{k}.supply_warning"), Dim::Pressure)?,
-        supply_alarm: d.nonneg(&format!("{k}.supply_alarm"), Dim::Pressure)?,
-        mru_timeout: d.nonneg(&format!("{k}.mru_timeout"), Dim::Time)?,
-        tip_acceleration: {
-            let key = format!("{k}.tip_acceleration_allowable");
-            let v = d.vec(&key, Dim::Acceleration, 3)?;
-            if v.iter().any(|&a| a <= 0.0) {
-                return Err(d.err(&key, "allowable accelerations must be positive"));
-            }
-            [v[0], v[1], v[2]]
-        },
-        tip_warning_fraction: fraction("tip_acceleration_warning_fraction")?,
-        tip_hysteresis: {
-            let key = format!("{k}.tip_acceleration_hysteresis");
-            let h = d.nonneg(&key, Dim::Dimensionless)?;
-            if h >= 1.0 {
-                return Err(d.err(&key, "must be a fraction below 1 (0 = no hysteresis)"));
-            }
-            h
-        },
         supervisor: SupervisorParams {
             responses: Responses {
                 position: response("position_response")?,
@@ -344,7 +329,7 @@ pub fn gangway(d: &Doc) -> Result<Gangway, FileError> {
             retract_stroke: d.num(&format!("{k}.retract_stroke"), Dim::Length)?,
         },
     };
-    if controller.supply_alarm > controller.supply_warning {
+    if controller.safety.supply_alarm > controller.safety.supply_warning {
         return Err(d.err(
             &format!("{k}.supply_alarm"),
             "the alarm threshold must not be above the warning threshold (supply_warning)",

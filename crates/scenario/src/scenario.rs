@@ -845,17 +845,9 @@ pub fn compile(sc: &Scenario, gw: &Gangway) -> Result<Model, Error> {
             luff: if sc.gangway_mode == 2 {
                 c.luff_alarm_chm
             } else {
-                c.luff_alarm_ptm
+                c.safety.luff
             },
-            tls: c.tls_alarm,
-            slew: c.slew_alarm,
-            warn_margin: c.warn_margin,
-            supply_warning: c.supply_warning,
-            supply_alarm: c.supply_alarm,
-            mru_timeout: c.mru_timeout,
-            tip_acceleration: c.tip_acceleration,
-            tip_warning_fraction: c.tip_warning_fraction,
-            tip_hysteresis: c.tip_hysteresis,
+            ..c.safety.clone()
         },
     };
     let model = Model {
