@@ -159,16 +159,14 @@ pub fn outputs(m: &Model, d: &mut Data) -> Outputs {
     let pose = m.excitation.eval(d.time);
     let r_c = Vector3::from(m.plc.mru_point);
     let r_e = Vector3::from(m.plc.equipment_point);
-    let tip_s = m.mech.tip_s(x[sx::THETA], x[sx::S]);
-    let tip_v = r_e + crate::mechanics::rot_z(x[sx::PSI]) * tip_s;
+    let tip_motion = crate::tip::tip_motion(m, d.time, &d.x, &d.dx);
+    let tip_v = Vector3::from(tip_motion.vessel);
     let tip = pose.point(&tip_v, &r_c, &r_e);
     let err = match d.plc.ref_point {
         Some(r) => tip - Vector3::from(r),
         None => Vector3::zeros(),
     };
-    let r_gw = pose.rotation()
-        * crate::mechanics::rot_z(x[sx::PSI])
-        * crate::mechanics::rot_y(-x[sx::THETA]);
+    let r_gw = crate::tip::walkway_rotation(&pose.rotation(), x[sx::PSI], x[sx::THETA]);
     let ew = r_gw.transpose() * err;
     let (mru, mru_valid) = if d.mru.is_some() {
         d.mru_out
@@ -176,7 +174,7 @@ pub fn outputs(m: &Model, d: &mut Data) -> Outputs {
         (pose, true)
     };
     let mut o = Outputs {
-        tip_motion: crate::tip::tip_motion(m, d.time, &d.x, &d.dx),
+        tip_motion,
         time: d.time,
         pose,
         mru,
