@@ -60,3 +60,17 @@ pub fn balance(m: &Model) -> Balance {
         output: a.work + a.losses + (last.1 - d.stored0),
     }
 }
+
+/// One steady sine (no ramp) on degree of freedom `dof` (0 surge … 5 yaw) with `amplitude`
+/// [m or rad] and `period` [s].
+pub fn sine(dof: usize, amplitude: f64, period: f64) -> gw_core::motion::Excitation {
+    gw_core::motion::Excitation::Sines {
+        sines: vec![gw_core::motion::Sine {
+            dof,
+            amplitude,
+            period,
+            phase: 0.0,
+        }],
+        ramp: None,
+    }
+}

@@ -575,19 +575,10 @@ fn amc_off_tip_follows_the_rigid_body_transform_in_six_dof() {
 #[test]
 fn luffing_alarm_limits_warn_then_alarm() {
     use gw_core::control::safety::{Level, Signal};
-    use gw_core::motion::{Excitation, Sine};
     let events = |amp_deg: f64| {
         let mut m = quayside_model("13100", |sc| {
             sc.duration = 30.0;
-            sc.excitation = Excitation::Sines {
-                sines: vec![Sine {
-                    dof: 3,
-                    amplitude: amp_deg.to_radians(),
-                    period: 25.0,
-                    phase: 0.0,
-                }],
-                ramp: None,
-            };
+            sc.excitation = gw_verify::sine(3, amp_deg.to_radians(), 25.0);
         });
         m.plc.supervisor.responses = Default::default();
         let d = run(&m, 1000, |_, _| {});

@@ -8,21 +8,9 @@ use gw_core::control::supervisor::Mode;
 use gw_core::model::sx;
 use gw_core::motion::{Excitation, Sine};
 use gw_core::Model;
-use gw_verify::{quayside_model, run};
+use gw_verify::{quayside_model, run, sine};
 
 const DEG: f64 = std::f64::consts::PI / 180.0;
-
-fn sine(dof: usize, amplitude: f64, period: f64) -> Excitation {
-    Excitation::Sines {
-        sines: vec![Sine {
-            dof,
-            amplitude,
-            period,
-            phase: 0.0,
-        }],
-        ramp: None,
-    }
-}
 
 fn levels(d: &gw_core::Data, s: Signal) -> Vec<(f64, Level, f64)> {
     d.plc

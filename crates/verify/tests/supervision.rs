@@ -5,7 +5,6 @@
 
 use gw_core::control::safety::{Action, Level, Signal};
 use gw_core::control::supervisor::Mode;
-use gw_core::motion::{Excitation, Sine};
 use gw_verify::{quayside_model, run};
 
 #[test]
@@ -105,15 +104,7 @@ fn telescoping_alarm_retracts_to_the_storage_stroke_and_holds() {
     // 1.15 m alarm limit at ≈4.9 s
     let mut m = quayside_model("11100", |sc| {
         sc.duration = 20.0;
-        sc.excitation = Excitation::Sines {
-            sines: vec![Sine {
-                dof: 1,
-                amplitude: 4.5,
-                period: 30.0,
-                phase: 0.0,
-            }],
-            ramp: None,
-        };
+        sc.excitation = gw_verify::sine(1, 4.5, 30.0);
     });
     m.plc.supervisor.responses.position = Action::Retract;
     let sup = m.plc.supervisor;

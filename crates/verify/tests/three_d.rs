@@ -86,10 +86,7 @@ fn drives_reach_their_rated_speed_at_full_set_point() {
     let m = quayside_model("12100", |sc| {
         sc.amc = false;
         sc.duration = 6.0;
-        sc.excitation = gw_core::motion::Excitation::Sines {
-            sines: vec![],
-            ramp: None,
-        };
+        sc.excitation = gw_core::motion::Excitation::Still;
     });
     let (mut tls, mut slew) = (Vec::new(), Vec::new());
     run_forced(
@@ -163,10 +160,7 @@ fn slewing_stop_is_limited_by_the_cross_port_relief() {
     let m = quayside_model("12100", |sc| {
         sc.amc = false;
         sc.duration = 9.0;
-        sc.excitation = gw_core::motion::Excitation::Sines {
-            sines: vec![],
-            ramp: None,
-        };
+        sc.excitation = gw_core::motion::Excitation::Still;
     });
     let dr = m.slew_hyd.as_ref().unwrap();
     let (mut p_max, mut psi_stop, mut psi_at_close, mut w0) = (0.0f64, 0.0, 0.0, 0.0);
@@ -278,10 +272,7 @@ fn hook_pendulum_period_and_static_load() {
     let m = quayside_model("21100", |sc| {
         sc.amc = false;
         sc.duration = 30.0;
-        sc.excitation = gw_core::motion::Excitation::Sines {
-            sines: vec![],
-            ramp: None,
-        };
+        sc.excitation = gw_core::motion::Excitation::Still;
     });
     let hk = m.hook.clone().expect("CHM tests carry the hook");
     assert_eq!(hk.mass, 1000.0);
