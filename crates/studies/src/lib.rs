@@ -1,0 +1,34 @@
+//! # gw-studies: engineering studies of the AMC gangway simulator
+//!
+//! * [`linear`], [`plc`], [`sampled`]: the plant linearised about an operating point, the
+//!   PLC's scan map linearised, and the sampled closed loop (zero-order hold, output latency,
+//!   MRU sampling) with its exact fundamental frequency responses;
+//! * [`eig`], [`modes`], [`closed`], [`ringing`]: eigenvalues named by their states,
+//!   closed-form checks, and the ringing of the full model;
+//! * [`margins`], [`sweep`]: loop margins per axis, and stepped-sine sweeps of the full model;
+//! * [`linstudy`]: the modes and frequency-response studies built from them;
+//! * `tune`, `sensitivity`: gain tuning and parameter sensitivity on full runs;
+//! * [`plot`], [`html`], [`output`]: the figures, tables and self-contained pages.
+#![deny(missing_docs)]
+
+pub mod closed;
+pub mod eig;
+pub mod html;
+pub mod error;
+pub mod linear;
+pub mod linstudy;
+pub mod margins;
+pub mod modes;
+pub mod output;
+pub mod plc;
+pub mod plot;
+pub mod point;
+pub mod report;
+pub mod ringing;
+pub mod runner;
+pub mod sampled;
+pub mod studyfile;
+pub mod sweep;
+pub mod tune;
+
+pub use error::{Result, StudyError};

@@ -1,0 +1,456 @@
+//! Figures of the studies (PNG and SVG): stacked panels with the legend in a column right of
+//! the data, logarithmic axes for frequency responses, horizontal bars for tornado charts.
+//!
+//! The conventions are those of the run reports (`gw-report`): 1400 px wide, the embedded
+//! DejaVu Sans font (no system font lookup, byte-reproducible output), Okabe & Ito's
+//! colour-blind safe palette, legends never over the data. (`gw-report`'s own drawing engine
+//! is private to that crate and draws time series; these figures have frequency or parameter
+//! axes.)
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+use std::sync::Once;
+
+/// DejaVu Sans, the run reports' embedded font (`crates/report/assets`, its licence there).
+static FONT: &[u8] = include_bytes!("../../report/assets/DejaVuSans.ttf");
+const FAMILY: &str = "sans-serif";
+
+/// Figure width [px].
+pub const WIDTH: u32 = 1400;
+/// Height of one panel [px].
+pub const PANEL_HEIGHT: u32 = 440;
+const TITLE_BAND: u32 = 56;
+const LEGEND_WIDTH: u32 = 340;
+const LEGEND_ROW: i32 = 19;
+
+/// Palette (Okabe & Ito, then Tol's muted colours), as the run reports.
+pub const PALETTE: [RGBColor; 8] = [
+    RGBColor(0, 114, 178),
+    RGBColor(213, 94, 0),
+    RGBColor(0, 158, 115),
+    RGBColor(204, 121, 167),
+    RGBColor(230, 159, 0),
+    RGBColor(86, 180, 233),
+    RGBColor(0, 0, 0),
+    RGBColor(136, 34, 85),
+];
+/// Alarm red (limits, margins).
+pub const RED: RGBColor = RGBColor(200, 20, 30);
+/// Grey (references).
+pub const GREY: RGBColor = RGBColor(120, 120, 120);
+
+fn register_font() {
+    static ONCE: Once = Once::new();
+    ONCE.call_once(|| {
+        // the embedded font is a valid TrueType file; a failure would be a build defect
+        if plotters::style::register_font(FAMILY, FontStyle::Normal, FONT).is_err() {
+            panic!("embedded DejaVu Sans font could not be parsed");
+        }
+    });
+}
+
+/// How a series is drawn.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Kind {
+    /// Polyline.
+    Line,
+    /// Dashed polyline.
+    Dashed,
+    /// Markers (circles of 5 px).
+    Markers,
+}
+
+/// A data series.
+#[derive(Clone, Debug)]
+pub struct Series {
+    /// Legend text.
+    pub label: String,
+    /// Colour.
+    pub color: RGBColor,
+    /// How it is drawn.
+    pub kind: Kind,
+    /// Points (x, y) in data units (not log).
+    pub points: Vec<(f64, f64)>,
+}
+
+/// A horizontal bar of a tornado chart: category, low and high ends (data units).
+#[derive(Clone, Debug)]
+pub struct Bar {
+    /// Category label.
+    pub label: String,
+    /// Value at the parameter's low end.
+    pub low: f64,
+    /// Value at its high end.
+    pub high: f64,
+}
+
+/// One chart.
+#[derive(Clone, Debug, Default)]
+pub struct Panel {
+    /// Title above the chart.
+    pub title: String,
+    /// x axis label.
+    pub x_label: String,
+    /// y axis label.
+    pub y_label: String,
+    /// Logarithmic x.
+    pub x_log: bool,
+    /// Logarithmic y.
+    pub y_log: bool,
+    /// Series.
+    pub series: Vec<Series>,
+    /// Horizontal reference lines (y, label, colour).
+    pub hlines: Vec<(f64, String, RGBColor)>,
+    /// Vertical reference lines (x, label, colour).
+    pub vlines: Vec<(f64, String, RGBColor)>,
+    /// Tornado bars about `bar_base` (drawn instead of series when not empty).
+    pub bars: Vec<Bar>,
+    /// Baseline of the bars.
+    pub bar_base: f64,
+    /// Grey notes below the legend.
+    pub notes: Vec<String>,
+}
+
+/// A figure: title and stacked panels.
+#[derive(Clone, Debug)]
+pub struct Figure {
+    /// File stem (`bode_roll`).
+    pub stem: String,
+    /// Title.
+    pub title: String,
+    /// Panels, top to bottom.
+    pub panels: Vec<Panel>,
+}
+
+type Res<DB> = Result<(), DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;
+
+fn tick(v: f64, log: bool) -> String {
+    let v = if log { 10f64.powf(v) } else { v };
+    if v == 0.0 {
+        return "0".into();
+    }
+    let a = v.abs();
+    let s = if !(1e-3..1e5).contains(&a) {
+        format!("{v:.0e}")
+    } else if a >= 100.0 {
+        format!("{v:.0}")
+    } else {
+        let d = (2.0 - a.log10().floor()).clamp(0.0, 6.0) as usize;
+        format!("{v:.d$}")
+    };
+    // trim trailing zeros of a fraction
+    if s.contains('.') && !s.contains('e') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    }
+}
+
+fn range(vals: impl Iterator<Item = f64>, log: bool) -> (f64, f64) {
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for v in vals {
+        let v = if log {
+            if v > 0.0 {
+                v.log10()
+            } else {
+                continue;
+            }
+        } else {
+            v
+        };
+        if v.is_finite() {
+            lo = lo.min(v);
+            hi = hi.max(v);
+        }
+    }
+    if !lo.is_finite() {
+        return (0.0, 1.0);
+    }
+    if log {
+        // whole decades, so that the labels fall on powers of ten
+        let (a, b) = (lo.floor(), hi.ceil());
+        return (a, if b > a { b } else { a + 1.0 });
+    }
+    let span = (hi - lo).max(1e-9_f64.max(hi.abs() * 1e-3));
+    let pad = 0.05 * span;
+    (lo - pad, hi + pad)
+}
+
+impl Figure {
+    fn size(&self) -> (u32, u32) {
+        (WIDTH, TITLE_BAND + PANEL_HEIGHT * self.panels.len().max(1) as u32)
+    }
+
+    /// Renders to PNG bytes.
+    pub fn png(&self) -> Vec<u8> {
+        register_font();
+        let (w, h) = self.size();
+        let mut rgb = vec![255u8; w as usize * h as usize * 3];
+        {
+            let root = BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area();
+            // drawing into a memory buffer with the embedded font cannot fail
+            let _ = self.draw(&root).and_then(|()| root.present());
+        }
+        let mut out = Vec::new();
+        let mut enc = png::Encoder::new(&mut out, w, h);
+        enc.set_color(png::ColorType::Rgb);
+        enc.set_depth(png::BitDepth::Eight);
+        if let Ok(mut wr) = enc.write_header() {
+            let _ = wr.write_image_data(&rgb);
+        }
+        out
+    }
+
+    /// Renders to an SVG document.
+    pub fn svg(&self) -> String {
+        register_font();
+        let mut s = String::new();
+        {
+            let root = SVGBackend::with_string(&mut s, self.size()).into_drawing_area();
+            let _ = self.draw(&root).and_then(|()| root.present());
+        }
+        s
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Res<DB> {
+        root.fill(&WHITE)?;
+        let (top, body) = root.split_vertically(TITLE_BAND);
+        let style = TextStyle::from((FAMILY, 26).into_font())
+            .color(&BLACK)
+            .pos(Pos::new(HPos::Center, VPos::Center));
+        top.draw_text(&self.title, &style, (WIDTH as i32 / 2, TITLE_BAND as i32 / 2))?;
+        let areas = body.split_evenly((self.panels.len().max(1), 1));
+        for (p, a) in self.panels.iter().zip(&areas) {
+            draw_panel(p, a)?;
+        }
+        Ok(())
+    }
+}
+
+fn draw_panel<DB: DrawingBackend>(p: &Panel, area: &DrawingArea<DB, Shift>) -> Res<DB> {
+    let (aw, _) = area.dim_in_pixel();
+    let (chart_area, legend) = area.split_horizontally(aw - LEGEND_WIDTH);
+    let grey = RGBColor(80, 80, 80);
+    let tx = |x: f64| if p.x_log { x.log10() } else { x };
+    let ty = |y: f64| if p.y_log { y.log10() } else { y };
+    let mut entries: Vec<(RGBColor, Kind, String)> = Vec::new();
+    if !p.bars.is_empty() {
+        // tornado: categories top to bottom, bars from the base
+        let n = p.bars.len();
+        let (x0, x1) = range(
+            p.bars
+                .iter()
+                .flat_map(|b| [b.low, b.high])
+                .chain(std::iter::once(p.bar_base)),
+            false,
+        );
+        let labels: Vec<String> = p.bars.iter().map(|b| b.label.clone()).collect();
+        let mut chart = ChartBuilder::on(&chart_area)
+            .caption(&p.title, (FAMILY, 18).into_font().color(&BLACK))
+            .margin(10)
+            .x_label_area_size(50)
+            .y_label_area_size(260)
+            .build_cartesian_2d(x0..x1, -0.5..(n as f64 - 0.5))?;
+        let lab = move |v: &f64| {
+            let k = v.round();
+            if (v - k).abs() < 1e-6 && k >= 0.0 && (k as usize) < n {
+                labels[n - 1 - k as usize].clone()
+            } else {
+                String::new()
+            }
+        };
+        chart
+            .configure_mesh()
+            .disable_y_mesh()
+            .light_line_style(RGBColor(244, 244, 244))
+            .bold_line_style(RGBColor(220, 220, 220))
+            .axis_style(grey)
+            .label_style((FAMILY, 14).into_font().color(&grey))
+            .axis_desc_style((FAMILY, 15).into_font().color(&BLACK))
+            .y_labels(n)
+            .y_label_formatter(&lab)
+            .x_label_formatter(&|v| tick(*v, false))
+            .x_desc(p.x_label.as_str())
+            .draw()?;
+        for (i, b) in p.bars.iter().enumerate() {
+            let y = (n - 1 - i) as f64;
+            for (v, c) in [(b.low, PALETTE[0]), (b.high, PALETTE[1])] {
+                chart.draw_series(std::iter::once(Rectangle::new(
+                    [(p.bar_base.min(v), y - 0.32), (p.bar_base.max(v), y + 0.32)],
+                    c.mix(0.85).filled(),
+                )))?;
+            }
+        }
+        chart.draw_series(LineSeries::new(
+            [(p.bar_base, -0.5), (p.bar_base, n as f64 - 0.5)],
+            BLACK.stroke_width(1),
+        ))?;
+        entries.push((PALETTE[0], Kind::Line, "parameter at its low value".into()));
+        entries.push((PALETTE[1], Kind::Line, "parameter at its high value".into()));
+        entries.push((BLACK, Kind::Line, "nominal".into()));
+        return draw_legend(&legend, &entries, &p.notes);
+    }
+    let (x0, x1) = range(p.series.iter().flat_map(|s| s.points.iter().map(|q| q.0)), p.x_log);
+    let (y0, y1) = range(
+        p.series
+            .iter()
+            .flat_map(|s| s.points.iter().map(|q| q.1))
+            .chain(p.hlines.iter().map(|h| h.0)),
+        p.y_log,
+    );
+    let mut chart = ChartBuilder::on(&chart_area)
+        .caption(&p.title, (FAMILY, 18).into_font().color(&BLACK))
+        .margin_left(12)
+        .margin_right(16)
+        .margin_top(4)
+        .x_label_area_size(50)
+        .y_label_area_size(86)
+        .build_cartesian_2d(x0..x1, y0..y1)?;
+    let (xl, yl) = (p.x_log, p.y_log);
+    chart
+        .configure_mesh()
+        .light_line_style(RGBColor(244, 244, 244))
+        .bold_line_style(RGBColor(220, 220, 220))
+        .axis_style(grey)
+        .label_style((FAMILY, 14).into_font().color(&grey))
+        .axis_desc_style((FAMILY, 15).into_font().color(&BLACK))
+        .x_labels(if xl { (x1 - x0).round() as usize + 1 } else { 14 })
+        .y_labels(if yl { (y1 - y0).round() as usize + 1 } else { 10 })
+        .x_label_formatter(&move |v| tick(*v, xl))
+        .y_label_formatter(&move |v| tick(*v, yl))
+        .x_desc(p.x_label.as_str())
+        .y_desc(p.y_label.as_str())
+        .draw()?;
+    for (y, label, c) in &p.hlines {
+        let y = ty(*y);
+        chart.draw_series(DashedLineSeries::new(
+            [(x0, y), (x1, y)],
+            8,
+            5,
+            c.stroke_width(2),
+        ))?;
+        entries.push((*c, Kind::Dashed, label.clone()));
+    }
+    for (x, label, c) in &p.vlines {
+        let x = tx(*x);
+        if x < x0 || x > x1 {
+            continue;
+        }
+        chart.draw_series(DashedLineSeries::new(
+            [(x, y0), (x, y1)],
+            8,
+            5,
+            c.stroke_width(2),
+        ))?;
+        entries.push((*c, Kind::Dashed, label.clone()));
+    }
+    for s in &p.series {
+        let pts: Vec<(f64, f64)> = s
+            .points
+            .iter()
+            .filter(|q| (!xl || q.0 > 0.0) && (!yl || q.1 > 0.0))
+            .map(|q| (tx(q.0), ty(q.1)))
+            .filter(|q| q.0.is_finite() && q.1.is_finite())
+            .collect();
+        match s.kind {
+            Kind::Line => {
+                chart.draw_series(LineSeries::new(pts, s.color.stroke_width(2)))?;
+            }
+            Kind::Dashed => {
+                chart.draw_series(DashedLineSeries::new(pts, 9, 6, s.color.stroke_width(2)))?;
+            }
+            Kind::Markers => {
+                chart.draw_series(
+                    pts.iter()
+                        .map(|&q| Circle::new(q, 5, s.color.stroke_width(2))),
+                )?;
+            }
+        }
+        entries.push((s.color, s.kind, s.label.clone()));
+    }
+    draw_legend(&legend, &entries, &p.notes)
+}
+
+fn wrap(text: &str, width: usize) -> Vec<String> {
+    let mut lines = Vec::new();
+    let mut cur = String::new();
+    for w in text.split(' ') {
+        if !cur.is_empty() && cur.chars().count() + 1 + w.chars().count() > width {
+            lines.push(std::mem::take(&mut cur));
+        }
+        if !cur.is_empty() {
+            cur.push(' ');
+        }
+        cur.push_str(w);
+    }
+    if !cur.is_empty() {
+        lines.push(cur);
+    }
+    lines
+}
+
+fn draw_legend<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    entries: &[(RGBColor, Kind, String)],
+    notes: &[String],
+) -> Res<DB> {
+    let font = (FAMILY, 14).into_font().color(&BLACK);
+    let note_font = (FAMILY, 13).into_font().color(&RGBColor(90, 90, 90));
+    let (_, ah) = area.dim_in_pixel();
+    let bottom = ah as i32 - 8;
+    let (x, mut y) = (4, 40);
+    for (c, kind, text) in entries {
+        if y + LEGEND_ROW > bottom {
+            break;
+        }
+        let cy = y + 8;
+        match kind {
+            Kind::Markers => area.draw(&Circle::new((x + 13, cy), 5, c.stroke_width(2)))?,
+            Kind::Dashed => {
+                for k in 0..3 {
+                    area.draw(&PathElement::new(
+                        vec![(x + k * 10, cy), (x + k * 10 + 6, cy)],
+                        c.stroke_width(3),
+                    ))?;
+                }
+            }
+            Kind::Line => area.draw(&PathElement::new(
+                vec![(x, cy), (x + 26, cy)],
+                c.stroke_width(3),
+            ))?,
+        }
+        for (k, line) in wrap(text, 36).iter().enumerate() {
+            if k > 0 {
+                y += LEGEND_ROW - 3;
+            }
+            area.draw_text(line, &font, (x + 34, y))?;
+        }
+        y += LEGEND_ROW;
+    }
+    y += 6;
+    for n in notes {
+        for line in wrap(n, 42) {
+            if y + LEGEND_ROW > bottom {
+                return Ok(());
+            }
+            area.draw_text(&line, &note_font, (x, y))?;
+            y += LEGEND_ROW - 2;
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ticks_read_as_numbers() {
+        assert_eq!(tick(0.0, true), "1");
+        assert_eq!(tick(-2.0, true), "0.01");
+        assert_eq!(tick(0.5, false), "0.5");
+        assert_eq!(tick(250.0, false), "250");
+        assert_eq!(tick(1.25, false), "1.25");
+    }
+}
