@@ -11,6 +11,7 @@
 //! gangway tests                                           # list the quayside test ids
 //! gangway params                                          # print the built-in parameter file
 //! gangway fmu build [--scenario FILE] [--out FILE.fmu]     # the FMI 3.0 co-simulation FMU
+//! gangway study <STUDY.toml> [--out DIR]                  # modes, Bode/margins, tuning, sensitivity
 //! ```
 //!
 //! Exit codes: 0 success, 1 the simulation failed (numerical trouble, reported with time and
@@ -20,6 +21,7 @@ mod compare;
 mod fmu;
 mod outdir;
 mod run;
+mod study;
 mod testbench;
 
 use clap::{Parser, Subcommand, ValueEnum};
@@ -180,6 +182,24 @@ enum Cmd {
     Tests,
     /// Print the built-in gangway parameter file (a starting point for your own).
     Params,
+    /// An engineering study from a study file: modes, frequency responses and margins, gain
+    /// tuning or parameter sensitivity (docs/studies.md).
+    Study {
+        /// Study file (TOML; `[study] kind = "modes" | "bode" | "tune" | "sensitivity"`).
+        file: PathBuf,
+        /// Output directory (default: out/<study name>).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Replace an --out directory that already holds a study (as a whole).
+        #[arg(long)]
+        force: bool,
+        /// Sensitivity: run at most this many new runs, then stop (rerun to continue).
+        #[arg(long, value_name = "N")]
+        max_runs: Option<usize>,
+        /// No progress and no summary on the terminal.
+        #[arg(long, short)]
+        quiet: bool,
+    },
     /// FMI 3.0 co-simulation FMU (docs/fmu.md).
     Fmu {
         #[command(subcommand)]
@@ -305,6 +325,21 @@ fn main() -> ExitCode {
             run::say("(crane hook mode tests carry a 1000 kg hook load, heave tests 500 kg)");
             Ok(())
         }
+        Cmd::Study {
+            file,
+            out,
+            force,
+            max_runs,
+            quiet,
+        } => study::execute(
+            &file,
+            &study::StudyOptions {
+                out,
+                force,
+                max_runs,
+                quiet,
+            },
+        ),
         Cmd::Fmu { cmd } => fmu::run(cmd),
         Cmd::Params => {
             run::say(gw_scenario::BUILTIN_PARAMS.trim_end_matches('\n'));

@@ -7,8 +7,10 @@
 //!   closed-form checks, and the ringing of the full model;
 //! * [`margins`], [`sweep`]: loop margins per axis, and stepped-sine sweeps of the full model;
 //! * [`linstudy`]: the modes and frequency-response studies built from them;
-//! * `tune`, `sensitivity`: gain tuning and parameter sensitivity on full runs;
-//! * [`plot`], [`html`], [`output`]: the figures, tables and self-contained pages.
+//! * [`tune`], [`sensitivity`], [`runner`]: gain tuning and parameter sensitivity on full
+//!   runs, resumable;
+//! * [`study`], [`studyfile`], [`point`]: study files, operating points, and running a study;
+//! * [`plot`], [`html`], [`output`], [`report`]: the figures, tables and self-contained pages.
 #![deny(missing_docs)]
 
 pub mod closed;
@@ -27,6 +29,8 @@ pub mod report;
 pub mod ringing;
 pub mod runner;
 pub mod sampled;
+pub mod sensitivity;
+pub mod study;
 pub mod studyfile;
 pub mod sweep;
 pub mod tune;

@@ -690,3 +690,406 @@ pub fn write_bode(dir: &Path, s: &BodeStudy) -> Result<()> {
     output::write(dir, "report.html", page.finish().as_bytes())?;
     Ok(())
 }
+
+/// Writes the tuning study into `dir`: `tune_history.csv` (every evaluation), `tune.csv`
+/// (baseline against tuned), `tune.json`, the history figure, `report.html`.
+pub fn write_tune(dir: &Path, r: &crate::tune::TuneResult) -> Result<()> {
+    use crate::tune::{Evaluation, RunMetrics};
+    let axes: Vec<String> = r.baseline.margins.iter().map(|m| m.0.clone()).collect();
+    let mut header: Vec<String> = vec!["evaluation".into(), "iteration".into()];
+    header.extend(r.params.iter().map(|p| format!("{} [SI]", p.key)));
+    for a in &axes {
+        header.push(format!("{a} gain margin [dB]"));
+        header.push(format!("{a} phase margin [deg]"));
+    }
+    for h in [
+        "margins met",
+        "tip error MPM [m]",
+        "tip error rms [m]",
+        "tip error max [m]",
+        "peak power [W]",
+        "saturated luffing [s]",
+        "saturated telescoping [s]",
+        "saturated slewing [s]",
+        "feasible",
+        "accepted",
+    ] {
+        header.push(h.into());
+    }
+    let run_cells = |m: Option<&RunMetrics>| -> Vec<String> {
+        match m {
+            Some(m) => vec![
+                num(m.tip_error_mpm_m),
+                num(m.tip_error_rms_m),
+                num(m.tip_error_max_m),
+                num(m.power_peak_w),
+                num(m.saturated_s[0]),
+                num(m.saturated_s[1]),
+                num(m.saturated_s[2]),
+            ],
+            None => vec![String::new(); 7],
+        }
+    };
+    let row = |i: usize, e: &Evaluation| -> Vec<String> {
+        let mut v = vec![i.to_string(), e.iteration.to_string()];
+        v.extend(e.values.iter().map(|&x| num(x)));
+        for (_, m) in &e.margins {
+            v.push(opt(m.gain_db));
+            v.push(opt(m.phase_deg));
+        }
+        v.push(e.margins_ok.to_string());
+        v.extend(run_cells(e.run.as_ref()));
+        v.push(e.feasible.to_string());
+        v.push(e.accepted.to_string());
+        v
+    };
+    let rows: Vec<Vec<String>> = r.history.iter().enumerate().map(|(i, e)| row(i, e)).collect();
+    let hdr: Vec<&str> = header.iter().map(String::as_str).collect();
+    output::write(dir, "tune_history.csv", output::csv(&hdr, &rows).as_bytes())?;
+    let cmp_rows: Vec<Vec<String>> = [("baseline", &r.baseline), ("tuned", &r.best)]
+        .iter()
+        .map(|(n, e)| {
+            let mut v = vec![(*n).to_string()];
+            v.extend(row(0, e).into_iter().skip(2));
+            v
+        })
+        .collect();
+    let mut ch: Vec<&str> = vec!["gains"];
+    ch.extend(hdr.iter().skip(2));
+    output::write(dir, "tune.csv", output::csv(&ch, &cmp_rows).as_bytes())?;
+    output::write_json(dir, "tune.json", r)?;
+
+    // history: objective of every simulated evaluation, the accepted path
+    let mut p = Panel {
+        title: "Tip error MPM of every simulated evaluation (refused candidates not run)".into(),
+        x_label: "evaluation [-]".into(),
+        y_label: "tip error MPM [mm]".into(),
+        ..Default::default()
+    };
+    let pts = |f: &dyn Fn(&Evaluation) -> bool| -> Vec<(f64, f64)> {
+        r.history
+            .iter()
+            .enumerate()
+            .filter(|(_, e)| f(e))
+            .filter_map(|(i, e)| {
+                e.run
+                    .map(|m| (i as f64, 1e3 * m.tip_error_mpm_m))
+                    .filter(|x| x.1.is_finite())
+            })
+            .collect()
+    };
+    p.series.push(Series {
+        label: "feasible".into(),
+        color: PALETTE[0],
+        kind: Kind::Markers,
+        points: pts(&|e| e.feasible),
+    });
+    p.series.push(Series {
+        label: "infeasible (saturation or power)".into(),
+        color: PALETTE[1],
+        kind: Kind::Markers,
+        points: pts(&|e| !e.feasible),
+    });
+    p.series.push(Series {
+        label: "accepted (current point)".into(),
+        color: PALETTE[2],
+        kind: Kind::Line,
+        points: pts(&|e| e.accepted),
+    });
+    p.hlines.push((
+        1e3 * r.baseline.objective(),
+        "baseline (scenario's gains)".into(),
+        GREY,
+    ));
+    let fig = Figure {
+        stem: "tune_history".into(),
+        title: format!("Tuning history — {}", r.scenario),
+        panels: vec![p],
+    };
+
+    let mut page = Page::new(&format!("Gain tuning — {}", r.name));
+    page.p(&format!(
+        "Scenario {}; search record {} s; margins of the sampled loop at {}. Compass search over {} (docs/studies.md §Tuning); constraints: gain margin ≥ {} dB, phase margin ≥ {}°, saturated time ≤ {} s per axis, peak power ≤ {:.1} kW. {} simulated runs.",
+        r.scenario,
+        r.record_s,
+        r.point,
+        r.params.iter().map(|p| p.key.as_str()).collect::<Vec<_>>().join(", "),
+        r.constraints.0,
+        r.constraints.1,
+        r.constraints.2,
+        r.constraints.3 / 1e3,
+        r.runs
+    ));
+    page.h2("result", "Baseline against tuned");
+    let mut head: Vec<String> = vec!["gains".into()];
+    head.extend(r.params.iter().map(|p| p.key.clone()));
+    for a in &axes {
+        head.push(format!("{a} GM [dB]"));
+        head.push(format!("{a} PM [°]"));
+    }
+    head.extend(["MPM [mm]", "rms [mm]", "peak power [kW]"].map(String::from));
+    let cells = |n: &str, e: &Evaluation| -> Vec<Cell> {
+        let mut v = vec![Cell::T(n.into())];
+        v.extend(e.values.iter().map(|x| Cell::N(format!("{x:.4}"))));
+        for (_, m) in &e.margins {
+            v.push(Cell::N(m.gain_db.map_or("∞".into(), |g| format!("{g:.1}"))));
+            v.push(Cell::N(m.phase_deg.map_or("–".into(), |g| format!("{g:.1}"))));
+        }
+        let m = e.run;
+        v.push(Cell::N(m.map_or("–".into(), |m| format!("{:.2}", 1e3 * m.tip_error_mpm_m))));
+        v.push(Cell::N(m.map_or("–".into(), |m| format!("{:.2}", 1e3 * m.tip_error_rms_m))));
+        v.push(Cell::N(m.map_or("–".into(), |m| format!("{:.1}", m.power_peak_w / 1e3))));
+        v
+    };
+    let hd: Vec<&str> = head.iter().map(String::as_str).collect();
+    page.table(&hd, &[cells("baseline", &r.baseline), cells("tuned", &r.best)]);
+    page.p(&format!(
+        "Tip error MPM over the search record: {:.2} mm → {:.2} mm ({:+.1} %).",
+        1e3 * r.baseline.objective(),
+        1e3 * r.best.objective(),
+        -100.0 * r.gain_record()
+    ));
+    if let (Some((b, w)), Some(g)) = (r.confirm, r.gain_confirm()) {
+        page.p(&format!(
+            "Confirmed on the scenario's full {} s: {:.2} mm → {:.2} mm ({:+.1} %); peak power {:.1} → {:.1} kW.",
+            r.confirm_s,
+            1e3 * b.tip_error_mpm_m,
+            1e3 * w.tip_error_mpm_m,
+            -100.0 * g,
+            b.power_peak_w / 1e3,
+            w.power_peak_w / 1e3
+        ));
+    }
+    page.h2("history", "History");
+    page.figure(&output::write_figure(dir, &fig)?);
+    page.h2("files", "Files");
+    page.p("tune.csv (baseline and tuned), tune_history.csv (every evaluation, with its margins and run), tune.json, tune_history.png/svg.");
+    output::write(dir, "report.html", page.finish().as_bytes())?;
+    Ok(())
+}
+
+/// Writes the sensitivity study into `dir`: `tornado.csv`, `morris.csv`, `ranking.csv`,
+/// `sensitivity.json`, tornado and Morris figures, `report.html`.
+pub fn write_sensitivity(dir: &Path, r: &crate::sensitivity::SensResult) -> Result<()> {
+    use crate::plot::Bar;
+    use crate::sensitivity::OUTPUTS;
+    let mut rows = Vec::new();
+    for t in &r.tornado {
+        for (o, (name, unit)) in OUTPUTS.iter().enumerate() {
+            rows.push(vec![
+                text(&t.label),
+                (*name).into(),
+                (*unit).into(),
+                num(t.range[0]),
+                num(t.range[1]),
+                num(output_nominal(r, o)),
+                num(t.values[o][0]),
+                num(t.values[o][1]),
+                num(t.swing[o]),
+            ]);
+        }
+    }
+    output::write(
+        dir,
+        "tornado.csv",
+        output::csv(
+            &[
+                "parameter",
+                "output",
+                "unit",
+                "low factor [-]",
+                "high factor [-]",
+                "nominal [unit]",
+                "at low [unit]",
+                "at high [unit]",
+                "swing [unit]",
+            ],
+            &rows,
+        )
+        .as_bytes(),
+    )?;
+    let mut mrows = Vec::new();
+    for m in &r.morris {
+        for (o, (name, unit)) in OUTPUTS.iter().enumerate() {
+            mrows.push(vec![
+                text(&m.label),
+                (*name).into(),
+                (*unit).into(),
+                num(m.mu_star[o]),
+                num(m.mu[o]),
+                num(m.sigma[o]),
+            ]);
+        }
+    }
+    output::write(
+        dir,
+        "morris.csv",
+        output::csv(
+            &[
+                "parameter",
+                "output",
+                "unit",
+                "mu* [unit]",
+                "mu [unit]",
+                "sigma [unit]",
+            ],
+            &mrows,
+        )
+        .as_bytes(),
+    )?;
+    let mut rrows = Vec::new();
+    for (o, (name, _)) in OUTPUTS.iter().enumerate() {
+        for (rank, &i) in r.ranking[o].iter().enumerate() {
+            rrows.push(vec![(*name).into(), (rank + 1).to_string(), text(&r.params[i].label)]);
+        }
+    }
+    output::write(
+        dir,
+        "ranking.csv",
+        output::csv(&["output", "rank", "parameter"], &rrows).as_bytes(),
+    )?;
+    output::write_json(dir, "sensitivity.json", r)?;
+
+    let mut page = Page::new(&format!("Sensitivity — {}", r.name));
+    let (traj, levels, delta, seed) = r.morris_design;
+    let k = r.params.len();
+    page.p(&format!(
+        "Scenario {}; record {} s per run. {} runs: 1 nominal + {} one-at-a-time (tornado: each parameter at its low and high factor) + {} Morris ({} trajectories × {} points, {} levels, Δ = {:.4}, seed {}). Ranking by {}. (docs/studies.md §Sensitivity)",
+        r.scenario,
+        r.record_s,
+        r.runs,
+        2 * k,
+        traj * (k + 1),
+        traj,
+        k + 1,
+        levels,
+        delta,
+        seed,
+        if r.morris.is_empty() { "the tornado swing" } else { "Morris μ*" }
+    ));
+    page.h2("ranking", "Ranking");
+    let rank_rows: Vec<Vec<Cell>> = (0..k)
+        .map(|j| {
+            vec![
+                Cell::N((j + 1).to_string()),
+                Cell::T(r.params[r.ranking[0][j]].label.clone()),
+                Cell::T(r.params[r.ranking[1][j]].label.clone()),
+            ]
+        })
+        .collect();
+    page.table(&["rank", "tip error MPM", "peak power"], &rank_rows);
+    page.h2("tornado", "One at a time (tornado)");
+    let scale = [(1e3, "mm"), (1e-3, "kW")];
+    let trows: Vec<Vec<Cell>> = r
+        .tornado
+        .iter()
+        .map(|t| {
+            vec![
+                Cell::T(t.label.clone()),
+                Cell::N(format!("{:.2}–{:.2}", t.range[0], t.range[1])),
+                Cell::N(format!("{:.3}", t.values[0][0] * scale[0].0)),
+                Cell::N(format!("{:.3}", t.values[0][1] * scale[0].0)),
+                Cell::N(format!("{:.1}", t.values[1][0] * scale[1].0)),
+                Cell::N(format!("{:.1}", t.values[1][1] * scale[1].0)),
+            ]
+        })
+        .collect();
+    page.table(
+        &[
+            "parameter",
+            "factor range",
+            "MPM at low [mm]",
+            "MPM at high [mm]",
+            "peak power at low [kW]",
+            "at high [kW]",
+        ],
+        &trows,
+    );
+    for (o, (name, _)) in OUTPUTS.iter().enumerate() {
+        let (s, unit) = scale[o];
+        let mut order: Vec<usize> = (0..k).collect();
+        order.sort_by(|&a, &b| {
+            r.tornado[b].swing[o]
+                .partial_cmp(&r.tornado[a].swing[o])
+                .unwrap_or(std::cmp::Ordering::Equal)
+                .then(a.cmp(&b))
+        });
+        let p = Panel {
+            title: format!("{name}: each parameter at its low and high factor, the others nominal"),
+            x_label: format!("{name} [{unit}]"),
+            bars: order
+                .iter()
+                .map(|&i| Bar {
+                    label: r.tornado[i].label.clone(),
+                    low: r.tornado[i].values[o][0] * s,
+                    high: r.tornado[i].values[o][1] * s,
+                })
+                .collect(),
+            bar_base: output_nominal(r, o) * s,
+            ..Default::default()
+        };
+        let fig = Figure {
+            stem: format!("tornado_{}", if o == 0 { "tip_error" } else { "power" }),
+            title: format!("Tornado — {name}"),
+            panels: vec![p],
+        };
+        page.figure(&output::write_figure(dir, &fig)?);
+    }
+    if !r.morris.is_empty() {
+        page.h2("morris", "Morris elementary effects");
+        let mr: Vec<Vec<Cell>> = r
+            .morris
+            .iter()
+            .map(|m| {
+                vec![
+                    Cell::T(m.label.clone()),
+                    Cell::N(format!("{:.3}", m.mu_star[0] * scale[0].0)),
+                    Cell::N(format!("{:.3}", m.sigma[0] * scale[0].0)),
+                    Cell::N(format!("{:.1}", m.mu_star[1] * scale[1].0)),
+                    Cell::N(format!("{:.1}", m.sigma[1] * scale[1].0)),
+                ]
+            })
+            .collect();
+        page.table(
+            &[
+                "parameter",
+                "MPM μ* [mm]",
+                "MPM σ [mm]",
+                "power μ* [kW]",
+                "power σ [kW]",
+            ],
+            &mr,
+        );
+        for (o, (name, _)) in OUTPUTS.iter().enumerate() {
+            let (s, unit) = scale[o];
+            let mut p = Panel {
+                title: format!("{name}: Morris σ against μ* (per unit of the normalised factor)"),
+                x_label: format!("μ* [{unit}]"),
+                y_label: format!("σ [{unit}]"),
+                ..Default::default()
+            };
+            for (i, m) in r.morris.iter().enumerate() {
+                p.series.push(Series {
+                    label: m.label.clone(),
+                    color: PALETTE[i % PALETTE.len()],
+                    kind: Kind::Markers,
+                    points: vec![(m.mu_star[o] * s, m.sigma[o] * s)],
+                });
+            }
+            let fig = Figure {
+                stem: format!("morris_{}", if o == 0 { "tip_error" } else { "power" }),
+                title: format!("Morris screening — {name}"),
+                panels: vec![p],
+            };
+            page.figure(&output::write_figure(dir, &fig)?);
+        }
+    }
+    page.h2("files", "Files");
+    page.p("tornado.csv, morris.csv, ranking.csv, sensitivity.json, runs.jsonl (every run, keyed by its factors), tornado_*.png/svg, morris_*.png/svg.");
+    output::write(dir, "report.html", page.finish().as_bytes())?;
+    Ok(())
+}
+
+fn output_nominal(r: &crate::sensitivity::SensResult, o: usize) -> f64 {
+    crate::sensitivity::output(&r.nominal, o)
+}

@@ -86,6 +86,44 @@ pub fn crossings(record: &[(f64, f64)]) -> Option<Component> {
     })
 }
 
+/// The record less its running mean over one period `1/f_hz` (centred; the ends, where the
+/// window does not fit, are dropped): a slower mode or a drift superposed on the ringing
+/// shifts its zero crossings, while the mean over a whole period of the ringing itself is
+/// nearly zero (a moving-average high-pass, e.g. Smith, *The Scientist and Engineer's Guide
+/// to Digital Signal Processing*, ch. 15).
+pub fn detrended(record: &[(f64, f64)], f_hz: f64) -> Vec<(f64, f64)> {
+    if record.len() < 3 || f_hz <= 0.0 {
+        return record.to_vec();
+    }
+    let dt = (record[record.len() - 1].0 - record[0].0) / (record.len() - 1) as f64;
+    let w = ((1.0 / (f_hz * dt)).round() as usize).max(1);
+    if w >= record.len() {
+        return record.to_vec();
+    }
+    let mut sum: f64 = record[..w].iter().map(|r| r.1).sum();
+    let mut out = Vec::with_capacity(record.len() - w);
+    for i in 0..record.len() - w {
+        // the window [i, i + w) has its centre at i + w/2
+        let c = i + w / 2;
+        out.push((record[c].0, record[c].1 - sum / w as f64));
+        sum += record[i + w].1 - record[i].1;
+    }
+    out
+}
+
+/// The dominant ringing of `record`: [`crossings`] of the record, then of the record
+/// [`detrended`] over the period found (one refinement).
+pub fn dominant(record: &[(f64, f64)]) -> Option<Component> {
+    let first = crossings(record)?;
+    let refined = crossings(&detrended(record, first.f_hz))?;
+    // the damping from the decrement of the record itself (the running mean lowers the peaks
+    // unevenly as they decay)
+    Some(Component {
+        f_hz: refined.f_hz,
+        ..first
+    })
+}
+
 /// Relative singular value below which a component is taken as noise [-].
 pub const SV_THRESHOLD: f64 = 1e-6;
 
@@ -334,7 +372,7 @@ pub fn run(m: &Model, d: &Data, test: &StepTest) -> gw_core::Result<StepResult> 
     Ok(StepResult {
         test: test.clone(),
         components,
-        dominant: crossings(&rec),
+        dominant: dominant(&rec),
         record: rec,
     })
 }
@@ -381,5 +419,26 @@ mod tests {
         let c = crossings(&rec).unwrap();
         assert!((c.f_hz - wd / std::f64::consts::TAU).abs() < 1e-4, "{c:?}");
         assert!((c.damping - z).abs() < 2e-3, "{c:?}");
+    }
+
+    /// A slow drift on a damped sinusoid biases the zero crossings; the detrended estimate
+    /// recovers the damped frequency.
+    #[test]
+    fn dominant_removes_a_slow_drift() {
+        let (f, z) = (1.35, 0.09);
+        let w = std::f64::consts::TAU * f;
+        let wd = w * (1.0f64 - z * z).sqrt();
+        let rec: Vec<(f64, f64)> = (0..4000)
+            .map(|k| {
+                let t = k as f64 * 0.001;
+                let drift = 0.3 * ((std::f64::consts::TAU * 0.06 * t).cos() - 1.0);
+                (t, (-z * w * t).exp() * (wd * t).sin() + drift)
+            })
+            .collect();
+        let fd = wd / std::f64::consts::TAU;
+        let plain = crossings(&rec).unwrap();
+        let c = dominant(&rec).unwrap();
+        assert!((plain.f_hz / fd - 1.0).abs() > 0.03, "the drift biases: {plain:?}");
+        assert!((c.f_hz / fd - 1.0).abs() < 0.01, "{c:?} vs {fd}");
     }
 }

@@ -199,11 +199,19 @@ const AXIS_KEYS: [(&str, &str); 3] = [
 /// Reads a tuning study file.
 pub fn read(path: &Path) -> Result<TuneSpec> {
     let d = Doc::read(path)?;
-    let c = studyfile::common(&d, path)?;
+    let spec = from_doc(&d, path)?;
+    d.check_unused()?;
+    Ok(spec)
+}
+
+/// Reads the `[tune]` section of a study file `d` (at `path`); the caller checks for unused
+/// keys.
+pub fn from_doc(d: &Doc, path: &Path) -> Result<TuneSpec> {
+    let c = studyfile::common(d, path)?;
     let mut sc = c.source.scenario()?;
     let m0 = sc.compile()?;
     let reg = gw_core::signals::Registry::new(&m0);
-    let axes = studyfile::strings(&d, "tune.axes")?.unwrap_or_else(|| {
+    let axes = studyfile::strings(d, "tune.axes")?.unwrap_or_else(|| {
         let mut v = vec!["luffing".to_string(), "telescoping".to_string()];
         if m0.plc.slew_active {
             v.push("slewing".into());
@@ -294,20 +302,19 @@ pub fn read(path: &Path) -> Result<TuneSpec> {
         record: c.record.unwrap_or(sc.duration).min(sc.duration),
         confirm: d.bool_or("study.confirm", true)?,
         params,
-        max_evaluations: studyfile::count(&d, "tune.max_evaluations", 40)?,
+        max_evaluations: studyfile::count(d, "tune.max_evaluations", 40)?,
         min_step: d.num_or("tune.min_step", Dim::Dimensionless, 0.125)?,
-        gain_margin_db: studyfile::quantity(&d, "tune.gain_margin", &db, "dB")?.unwrap_or(6.0),
+        gain_margin_db: studyfile::quantity(d, "tune.gain_margin", &db, "dB")?.unwrap_or(6.0),
         phase_margin_deg: d
             .num_or("tune.phase_margin", Dim::Angle, 45f64.to_radians())?
             .to_degrees(),
         max_saturated_s: d.num_or("tune.max_saturated_time", Dim::Time, 0.0)?,
-        max_power_w: studyfile::quantity(&d, "tune.max_power", &kw, "kW")?,
+        max_power_w: studyfile::quantity(d, "tune.max_power", &kw, "kW")?,
         scenario: {
             sc.output.plots = false;
             sc
         },
     };
-    d.check_unused()?;
     if spec.params.is_empty() {
         return Err(StudyError::Usage(format!(
             "{}: nothing to tune (tune.axes is empty)",
