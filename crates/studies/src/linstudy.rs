@@ -63,8 +63,12 @@ pub struct ModesStudy {
     /// Modes of the sampled closed loop (describing-function linearisation, brakes released,
     /// the PLC's scan map, latency and hold), λ = ln(μ)/T.
     pub closed_loop: Vec<Mode>,
-    /// Largest |μ| of the closed loop's one-scan map (< 1: stable).
+    /// Largest |μ| of the closed loop's one-scan map over the states acting on the loop
+    /// (`SampledLoop::acting_map`; < 1: stable).
     pub closed_loop_max_multiplier: f64,
+    /// Controller memories left out of the closed-loop modes: they feed nothing (e.g. the
+    /// error integrals with K_i = 0).
+    pub inert_states: Vec<String>,
     /// Closed-form and ringing checks.
     pub checks: Vec<Check>,
     /// Informative closed forms (not matched).
@@ -104,9 +108,11 @@ pub fn modes_study(op: &OperatingPoint, brakes: Brakes, ringing: bool) -> Result
     let pl = linear::linearise(m, d, brakes);
     let plant = modes::continuous(&eig::eigen(&pl.a), &pl.names);
     let (_, lp) = compensating_loop(op)?;
-    let cl = eig::eigen(&lp.closed_map());
+    let (acting, map) = lp.acting_map();
+    let cl = eig::eigen(&map);
     let max_mu = cl.values.iter().map(|z| z.norm()).fold(0.0, f64::max);
-    let closed_loop = modes::sampled(&cl, &lp.names, lp.period);
+    let names: Vec<String> = acting.iter().map(|&i| lp.names[i].clone()).collect();
+    let closed_loop = modes::sampled(&cl, &names, lp.period);
     let tests = if ringing {
         ringing::standard_tests(m, d)
             .iter()
@@ -224,6 +230,13 @@ pub fn modes_study(op: &OperatingPoint, brakes: Brakes, ringing: bool) -> Result
         plant,
         closed_loop,
         closed_loop_max_multiplier: max_mu,
+        inert_states: lp
+            .names
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| !acting.contains(i))
+            .map(|(_, n)| n.clone())
+            .collect(),
         checks,
         notes,
         ringing: tests,
@@ -318,7 +331,7 @@ pub fn bode_study(
     sweep: Option<(SweepSpec, usize)>,
 ) -> Result<BodeStudy> {
     let (_, lp) = compensating_loop(op)?;
-    let cl = eig::eigenvalues(&lp.closed_map());
+    let cl = eig::eigenvalues(&lp.acting_map().1);
     let max_mu = cl.iter().map(|z| z.norm()).fold(0.0, f64::max);
     let nyq = 0.5 / lp.period;
     let tip = (0..6)

@@ -272,12 +272,20 @@ pub fn write_modes(dir: &Path, s: &ModesStudy) -> Result<()> {
     mode_table(&mut page, &s.plant);
     page.h2("loop", "Modes of the sampled closed loop");
     page.p(&format!(
-        "Largest multiplier of the one-scan map |μ| = {:.6} ({}).",
+        "Largest multiplier of the one-scan map |μ| = {:.6} ({}){}.",
         s.closed_loop_max_multiplier,
         if s.closed_loop_max_multiplier < 1.0 {
             "stable"
         } else {
             "not stable"
+        },
+        if s.inert_states.is_empty() {
+            String::new()
+        } else {
+            format!(
+                "; left out, as they feed nothing: {}",
+                s.inert_states.join(", ")
+            )
         }
     ));
     mode_table(&mut page, &s.closed_loop);

@@ -95,6 +95,11 @@ pub fn mru_delays(m: &gw_core::Model) -> Vec<f64> {
     out
 }
 
+/// Relative size below which an entry of the one-scan map counts as zero in
+/// [`SampledLoop::acting_map`] [-] (the central differences of the scan map give exact zeros
+/// where it does not depend on a memory; round-off stays far below this).
+pub const INERT_TOL: f64 = 1e-13;
+
 fn cplx(m: &DMatrix<f64>) -> DMatrix<C64> {
     m.map(|x| C64::new(x, 0.0))
 }
@@ -230,6 +235,34 @@ impl SampledLoop {
     /// The closed loop's one-scan map (for its modes).
     pub fn closed_map(&self) -> DMatrix<f64> {
         self.map([false; 3]).0
+    }
+
+    /// The states of the one-scan map that act on the loop, and the map restricted to them.
+    ///
+    /// A state whose column of the map is zero off its diagonal feeds no other state (e.g.
+    /// the error integral of an axis with K_i = 0: it accumulates but nothing reads it). Such
+    /// a state is removed, and the test repeated on the rest; the map is then block
+    /// triangular, so the eigenvalues of the rest are those of the whole map without the
+    /// removed diagonal entries (each removed state is its own mode, μ = its diagonal, never
+    /// excited in the loop and never seen in its outputs).
+    pub fn acting_map(&self) -> (Vec<usize>, DMatrix<f64>) {
+        let m = self.closed_map();
+        let scale = m.iter().fold(0.0f64, |a, b| a.max(b.abs()));
+        let tiny = INERT_TOL * scale;
+        let mut keep: Vec<usize> = (0..m.nrows()).collect();
+        loop {
+            let before = keep.len();
+            keep = keep
+                .iter()
+                .copied()
+                .filter(|&j| keep.iter().any(|&i| i != j && m[(i, j)].abs() > tiny))
+                .collect();
+            if keep.len() == before {
+                break;
+            }
+        }
+        let sub = DMatrix::from_fn(keep.len(), keep.len(), |a, b| m[(keep[a], keep[b])]);
+        (keep, sub)
     }
 
     /// The MRU's factor on the fundamental at ω [rad/s]: mean_k e^{−iωδ_k}.
