@@ -514,4 +514,52 @@ mod tests {
             }
         }
     }
+
+    /// On a linear model y = Σ aᵢ fᵢ (fᵢ the factors) every elementary effect in normalised
+    /// units is aᵢ (highᵢ − lowᵢ), so μ* = |μ| = that and σ = 0; the tornado swing is the same.
+    #[test]
+    fn morris_and_tornado_of_a_linear_model() {
+        let params = vec![
+            SensParam { key: "a".into(), label: "a".into(), range: [0.5, 1.5] },
+            SensParam { key: "b".into(), label: "b".into(), range: [0.8, 1.2] },
+            SensParam { key: "c".into(), label: "c".into(), range: [0.9, 1.1] },
+        ];
+        let coef = [2.0, -30.0, 1.0];
+        let spec = SensSpec {
+            name: "t".into(),
+            source: Source::Quayside("13100".into()),
+            scenario: gw_scenario::quayside::scenario("13100").unwrap(),
+            record: 1.0,
+            params,
+            trajectories: 5,
+            levels: 4,
+            seed: 11,
+        };
+        let (plan, traj) = plan(&spec);
+        assert_eq!(plan.len(), 1 + 6 + 5 * 4);
+        let res: Vec<RunMetrics> = plan
+            .iter()
+            .map(|p| {
+                let y: f64 = p.spec.factors.iter().zip(coef).map(|(f, a)| f * a).sum();
+                RunMetrics {
+                    tip_error_mpm_m: y,
+                    tip_error_rms_m: 0.0,
+                    tip_error_max_m: 0.0,
+                    power_peak_w: 2.0 * y,
+                    saturated_s: [0.0; 3],
+                }
+            })
+            .collect();
+        let r = assemble(&spec, &res, &traj);
+        for i in 0..3 {
+            let want = coef[i] * (spec.params[i].range[1] - spec.params[i].range[0]);
+            assert!((r.morris[i].mu[0] - want).abs() < 1e-9, "{:?}", r.morris[i]);
+            assert!((r.morris[i].mu_star[0] - want.abs()).abs() < 1e-9);
+            assert!(r.morris[i].sigma[0].abs() < 1e-9);
+            assert!((r.morris[i].mu_star[1] - 2.0 * want.abs()).abs() < 1e-9);
+            assert!((r.tornado[i].swing[0] - want.abs()).abs() < 1e-9);
+        }
+        // |a|·0.2 = 6 (b) > 1 (a) > 0.2 (c)
+        assert_eq!(r.ranking[0], vec![1, 0, 2]);
+    }
 }
