@@ -6,7 +6,7 @@
 
 mod common;
 
-use common::{file, files, renders, scenarios};
+use common::{file, renders, same_files, scenarios};
 use gw_studies::sensitivity;
 use gw_studies::study::{self, Kind, Outcome};
 use std::path::Path;
@@ -147,7 +147,7 @@ fn sensitivity_ranks_is_deterministic_and_resumes() {
     pool.install(|| {
         assert!(matches!(execute(&f, &b, &tmp.path().join("jb"), None), Outcome::Done(_)))
     });
-    assert_eq!(files(&a), files(&b), "two runs give the same bytes");
+    same_files(&a, &b, "two runs (default and one thread)");
     // interrupted after 6 runs, then resumed
     let jc = tmp.path().join("jc");
     match execute(&f, &c, &jc, Some(6)) {
@@ -155,7 +155,7 @@ fn sensitivity_ranks_is_deterministic_and_resumes() {
         Outcome::Done(_) => panic!("a limit of 6 runs stops the study"),
     }
     assert!(matches!(execute(&f, &c, &jc, None), Outcome::Done(_)));
-    assert_eq!(files(&a), files(&c), "the resumed study equals the uninterrupted one");
+    same_files(&a, &c, "the resumed study against the uninterrupted one");
 
     let r: serde_json::Value =
         serde_json::from_slice(&std::fs::read(a.join("sensitivity.json")).unwrap()).unwrap();

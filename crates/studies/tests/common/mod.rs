@@ -18,6 +18,17 @@ pub fn file(dir: &Path, name: &str, text: &str) -> PathBuf {
     p
 }
 
+/// Asserts that two directories hold the same files with the same bytes (naming the first
+/// that differs).
+pub fn same_files(a: &Path, b: &Path, what: &str) {
+    let (x, y) = (files(a), files(b));
+    let names = |v: &[(String, Vec<u8>)]| v.iter().map(|f| f.0.clone()).collect::<Vec<_>>();
+    assert_eq!(names(&x), names(&y), "{what}");
+    for (p, q) in x.iter().zip(&y) {
+        assert!(p.1 == q.1, "{what}: {} differs", p.0);
+    }
+}
+
 /// Every file of `dir` (name, bytes), sorted.
 pub fn files(dir: &Path) -> Vec<(String, Vec<u8>)> {
     let mut v: Vec<(String, Vec<u8>)> = std::fs::read_dir(dir)
