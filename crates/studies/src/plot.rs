@@ -125,18 +125,28 @@ pub struct Figure {
 
 type Res<DB> = Result<(), DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;
 
-fn tick(v: f64, log: bool) -> String {
+/// A tick label of value `v` on an axis spanning `span` (data units; 0: unknown): as many
+/// decimals as the tick step (about a tenth of the span) needs, so neighbouring ticks never
+/// read the same, and a value that is zero to within round-off of the span reads `0`.
+fn tick_on(v: f64, log: bool, span: f64) -> String {
     let v = if log { 10f64.powf(v) } else { v };
-    if v == 0.0 {
+    if v == 0.0 || (!log && span > 0.0 && v.abs() < 1e-9 * span) {
         return "0".into();
     }
     let a = v.abs();
-    let s = if !(1e-3..1e5).contains(&a) {
+    // decimals the step needs: a step of 0.5 needs one, 0.25 two
+    let need = if !log && span > 0.0 {
+        (-(span / 10.0).log10()).ceil().max(0.0) as usize + 1
+    } else {
+        0
+    };
+    let s = if !(1e-3..1e5).contains(&a) && need == 0 {
         format!("{v:.0e}")
     } else if a >= 100.0 {
-        format!("{v:.0}")
+        let d = need.min(6);
+        format!("{v:.d$}")
     } else {
-        let d = (2.0 - a.log10().floor()).clamp(0.0, 6.0) as usize;
+        let d = ((2.0 - a.log10().floor()).max(0.0) as usize).max(need).min(6);
         format!("{v:.d$}")
     };
     // trim trailing zeros of a fraction
@@ -245,6 +255,7 @@ fn draw_panel<DB: DrawingBackend>(p: &Panel, area: &DrawingArea<DB, Shift>) -> R
                 .chain(std::iter::once(p.bar_base)),
             false,
         );
+        let span = x1 - x0;
         let labels: Vec<String> = p.bars.iter().map(|b| b.label.clone()).collect();
         let mut chart = ChartBuilder::on(&chart_area)
             .caption(&p.title, (FAMILY, 18).into_font().color(&BLACK))
@@ -270,7 +281,7 @@ fn draw_panel<DB: DrawingBackend>(p: &Panel, area: &DrawingArea<DB, Shift>) -> R
             .axis_desc_style((FAMILY, 15).into_font().color(&BLACK))
             .y_labels(n)
             .y_label_formatter(&lab)
-            .x_label_formatter(&|v| tick(*v, false))
+            .x_label_formatter(&|v| tick_on(*v, false, span))
             .x_desc(p.x_label.as_str())
             .draw()?;
         for (i, b) in p.bars.iter().enumerate() {
@@ -317,8 +328,8 @@ fn draw_panel<DB: DrawingBackend>(p: &Panel, area: &DrawingArea<DB, Shift>) -> R
         .axis_desc_style((FAMILY, 15).into_font().color(&BLACK))
         .x_labels(if xl { (x1 - x0).round() as usize + 1 } else { 14 })
         .y_labels(if yl { (y1 - y0).round() as usize + 1 } else { 10 })
-        .x_label_formatter(&move |v| tick(*v, xl))
-        .y_label_formatter(&move |v| tick(*v, yl))
+        .x_label_formatter(&move |v| tick_on(*v, xl, x1 - x0))
+        .y_label_formatter(&move |v| tick_on(*v, yl, y1 - y0))
         .x_desc(p.x_label.as_str())
         .y_desc(p.y_label.as_str())
         .draw()?;
@@ -447,10 +458,15 @@ mod tests {
 
     #[test]
     fn ticks_read_as_numbers() {
-        assert_eq!(tick(0.0, true), "1");
-        assert_eq!(tick(-2.0, true), "0.01");
-        assert_eq!(tick(0.5, false), "0.5");
-        assert_eq!(tick(250.0, false), "250");
-        assert_eq!(tick(1.25, false), "1.25");
+        assert_eq!(tick_on(0.0, true, 0.0), "1");
+        assert_eq!(tick_on(-2.0, true, 0.0), "0.01");
+        assert_eq!(tick_on(0.5, false, 0.0), "0.5");
+        assert_eq!(tick_on(250.0, false, 0.0), "250");
+        assert_eq!(tick_on(1.25, false, 0.0), "1.25");
+        // neighbouring ticks of a narrow axis stay apart; round-off zero reads 0
+        assert_eq!(tick_on(125.5, false, 4.0), "125.5");
+        assert_eq!(tick_on(126.0, false, 4.0), "126");
+        assert_eq!(tick_on(-1e-16, false, 1.0), "0");
+        assert_eq!(tick_on(131250.0, false, 1000.0), "131250");
     }
 }

@@ -119,7 +119,8 @@ pub fn from_doc(d: &Doc, path: &Path) -> Result<SensSpec> {
                     .into());
             }
         } else {
-            match base.find(&key) {
+            let canonical = base.canonical(&key).map_err(|m| d.err(&format!("{k}.key"), m))?;
+            match base.find(&canonical) {
                 Some(node) if studyfile::scaled(node, 1.0).is_some() => {}
                 Some(_) => {
                     return Err(d
@@ -295,7 +296,9 @@ pub fn scenario_at(spec: &SensSpec, p: &Point) -> Result<Scenario> {
             continue;
         }
         let node = base
-            .find(&q.key)
+            .canonical(&q.key)
+            .ok()
+            .and_then(|k| base.find(&k))
             .and_then(|n| studyfile::scaled(n, f))
             .ok_or_else(|| StudyError::Usage(format!("`{}`: no number to scale", q.key)))?;
         sc.overrides.push(Override {
