@@ -25,11 +25,14 @@ impl Source {
         })
     }
 
-    /// A short label (`quayside 13100`, the file's name).
+    /// A short label (`quayside 13100`, the file's name without its directory, so that the
+    /// outputs do not depend on where the repository lies).
     pub fn label(&self) -> String {
         match self {
             Source::Quayside(id) => format!("quayside {id}"),
-            Source::File(p) => p.display().to_string(),
+            Source::File(p) => p
+                .file_name()
+                .map_or_else(|| p.display().to_string(), |n| n.to_string_lossy().into_owned()),
         }
     }
 }

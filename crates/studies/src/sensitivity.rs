@@ -264,19 +264,43 @@ pub fn plan(spec: &SensSpec) -> (Vec<Planned<Point>>, Vec<Trajectory>) {
             });
         }
     }
+    let digest = inputs_digest(spec);
     let planned = pts
         .into_iter()
         .map(|p| Planned {
-            key: key(spec, &p),
+            key: key(spec, &digest, &p),
             spec: p,
         })
         .collect();
     (planned, traj)
 }
 
-/// The canonical key of a run: the scenario, the record and every factor (full precision).
-fn key(spec: &SensSpec, p: &Point) -> String {
-    let mut s = format!("{}|record={:e}", spec.source.label(), spec.record);
+/// FNV-1a, 64 bit (Fowler, Noll & Vo; IETF draft-eastlake-fnv): a fingerprint of the
+/// inputs, so that a changed scenario or parameter file never reuses stale runs.
+fn fnv1a(h: u64, bytes: &[u8]) -> u64 {
+    bytes.iter().fold(h, |h, &b| (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3))
+}
+
+/// Fingerprint of what a run depends on besides its factors: the scenario file's (or the
+/// quayside test's) and the parameter file's bytes, and this program's version.
+fn inputs_digest(spec: &SensSpec) -> String {
+    let mut h = 0xcbf2_9ce4_8422_2325u64;
+    h = fnv1a(h, env!("CARGO_PKG_VERSION").as_bytes());
+    h = match &spec.source {
+        Source::Quayside(id) => fnv1a(h, id.as_bytes()),
+        Source::File(p) => fnv1a(h, &std::fs::read(p).unwrap_or_default()),
+    };
+    h = match &spec.scenario.params {
+        gw_scenario::scenario::ParamsSource::Builtin => fnv1a(h, gw_scenario::BUILTIN_PARAMS.as_bytes()),
+        gw_scenario::scenario::ParamsSource::File(p) => fnv1a(h, &std::fs::read(p).unwrap_or_default()),
+    };
+    format!("{h:016x}")
+}
+
+/// The canonical key of a run: the inputs' fingerprint, the scenario's name, the record and
+/// every factor (full precision).
+fn key(spec: &SensSpec, digest: &str, p: &Point) -> String {
+    let mut s = format!("{digest}|{}|record={:e}", spec.source.label(), spec.record);
     for (q, f) in spec.params.iter().zip(&p.factors) {
         s.push_str(&format!("|{}*{:e}", q.key, f));
     }
