@@ -116,9 +116,8 @@ pub fn execute(file: &Path, opt: &StudyOptions) -> Result<(), Failure> {
     // a finished study's runs seed the journal of its rerun
     let previous = places.out.join("runs.jsonl");
     if !journal.exists() && previous.is_file() {
-        std::fs::copy(&previous, &journal).map_err(|e| {
-            Failure::Output(format!("cannot copy {}: {e}", previous.display()))
-        })?;
+        std::fs::copy(&previous, &journal)
+            .map_err(|e| Failure::Output(format!("cannot copy {}: {e}", previous.display())))?;
     }
     let staging = Staging::create(places).map_err(Failure::Output)?;
     if !opt.quiet {
@@ -130,8 +129,8 @@ pub fn execute(file: &Path, opt: &StudyOptions) -> Result<(), Failure> {
             say(line);
         }
     };
-    let outcome = study::execute(&st, staging.dir(), &journal, opt.max_runs, &progress)
-        .map_err(failure)?;
+    let outcome =
+        study::execute(&st, staging.dir(), &journal, opt.max_runs, &progress).map_err(failure)?;
     match outcome {
         Outcome::Incomplete(done, of) => {
             // the staging directory goes when dropped; the journal stays

@@ -12,7 +12,11 @@ fn scenarios() -> PathBuf {
 }
 
 fn gangway(dir: &Path, args: &[&str]) -> Output {
-    Command::new(BIN).current_dir(dir).args(args).output().unwrap()
+    Command::new(BIN)
+        .current_dir(dir)
+        .args(args)
+        .output()
+        .unwrap()
 }
 
 fn stderr(o: &Output) -> String {
@@ -24,7 +28,10 @@ fn files(dir: &Path) -> Vec<(String, Vec<u8>)> {
         .unwrap()
         .map(|e| {
             let e = e.unwrap();
-            (e.file_name().to_string_lossy().into_owned(), std::fs::read(e.path()).unwrap())
+            (
+                e.file_name().to_string_lossy().into_owned(),
+                std::fs::read(e.path()).unwrap(),
+            )
         })
         .collect();
     v.sort();
@@ -48,7 +55,10 @@ fn bad_study_files_name_file_line_and_key() {
         let o = gangway(tmp.path(), &["study", f.to_str().unwrap(), "--out", "o"]);
         let e = stderr(&o);
         assert_eq!(o.status.code(), Some(2), "case {i}: {e}");
-        assert!(e.contains(&format!("bad{i}.toml")), "case {i}: no file in {e}");
+        assert!(
+            e.contains(&format!("bad{i}.toml")),
+            "case {i}: no file in {e}"
+        );
         assert!(e.contains(key), "case {i}: no key `{key}` in {e}");
         assert!(e.contains(what), "case {i}: `{what}` not in {e}");
         // the line of the key (1-based)
@@ -56,7 +66,11 @@ fn bad_study_files_name_file_line_and_key() {
             let last = key.rsplit('.').next().unwrap();
             l.trim_start().starts_with(last.split('[').next().unwrap())
         }) {
-            assert!(e.contains(&format!(":{}", line + 1)) || e.contains(&format!("line {}", line + 1)), "case {i}: line {} not in {e}", line + 1);
+            assert!(
+                e.contains(&format!(":{}", line + 1)) || e.contains(&format!("line {}", line + 1)),
+                "case {i}: line {} not in {e}",
+                line + 1
+            );
         }
         assert!(!tmp.path().join("o").exists(), "case {i}: nothing written");
     }
@@ -77,22 +91,37 @@ fn output_directory_is_replaced_whole_or_not_at_all() {
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("--force"), "{}", stderr(&o));
     std::fs::write(tmp.path().join("o/extra.txt"), "x").unwrap();
-    let o = gangway(tmp.path(), &["study", "m.toml", "--out", "o", "--force", "-q"]);
+    let o = gangway(
+        tmp.path(),
+        &["study", "m.toml", "--out", "o", "--force", "-q"],
+    );
     assert!(o.status.success(), "{}", stderr(&o));
-    assert!(!tmp.path().join("o/extra.txt").exists(), "replaced as a whole");
+    assert!(
+        !tmp.path().join("o/extra.txt").exists(),
+        "replaced as a whole"
+    );
     // a directory that is not a study's is never touched
     std::fs::create_dir(tmp.path().join("mine")).unwrap();
     std::fs::write(tmp.path().join("mine/notes.txt"), "keep").unwrap();
-    let o = gangway(tmp.path(), &["study", "m.toml", "--out", "mine", "--force", "-q"]);
+    let o = gangway(
+        tmp.path(),
+        &["study", "m.toml", "--out", "mine", "--force", "-q"],
+    );
     assert_eq!(o.status.code(), Some(2));
-    assert_eq!(std::fs::read_to_string(tmp.path().join("mine/notes.txt")).unwrap(), "keep");
+    assert_eq!(
+        std::fs::read_to_string(tmp.path().join("mine/notes.txt")).unwrap(),
+        "keep"
+    );
     // the default out/<name> is replaced by a rerun; no staging left behind
     for _ in 0..2 {
         let o = gangway(tmp.path(), &["study", "m.toml", "-q"]);
         assert!(o.status.success(), "{}", stderr(&o));
     }
     assert!(tmp.path().join("out/m13100/study.json").is_file());
-    let left: Vec<_> = std::fs::read_dir(tmp.path().join("out")).unwrap().map(|e| e.unwrap().file_name()).collect();
+    let left: Vec<_> = std::fs::read_dir(tmp.path().join("out"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
     assert_eq!(left.len(), 1, "{left:?}");
 }
 
@@ -112,15 +141,27 @@ fn sensitivity_stopped_by_max_runs_resumes_to_the_same_files() {
     // 1 + 2·2 + 1·3 = 8 runs
     let o = gangway(tmp.path(), &["study", "s.toml", "--out", "full", "-q"]);
     assert!(o.status.success(), "{}", stderr(&o));
-    let o = gangway(tmp.path(), &["study", "s.toml", "--out", "part", "--max-runs", "3"]);
+    let o = gangway(
+        tmp.path(),
+        &["study", "s.toml", "--out", "part", "--max-runs", "3"],
+    );
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(String::from_utf8_lossy(&o.stdout).contains("stopped after 3 of 8 runs"));
-    assert!(!tmp.path().join("part").exists(), "no output until the study is complete");
+    assert!(
+        !tmp.path().join("part").exists(),
+        "no output until the study is complete"
+    );
     assert!(tmp.path().join(".part.runs.jsonl").is_file());
     let o = gangway(tmp.path(), &["study", "s.toml", "--out", "part", "-q"]);
     assert!(o.status.success(), "{}", stderr(&o));
-    assert!(!tmp.path().join(".part.runs.jsonl").exists(), "the journal went into the output");
-    let (a, b) = (files(&tmp.path().join("full")), files(&tmp.path().join("part")));
+    assert!(
+        !tmp.path().join(".part.runs.jsonl").exists(),
+        "the journal went into the output"
+    );
+    let (a, b) = (
+        files(&tmp.path().join("full")),
+        files(&tmp.path().join("part")),
+    );
     assert_eq!(a.len(), b.len());
     for (x, y) in a.iter().zip(&b) {
         assert!(x == y, "{} differs after the resume", x.0);

@@ -151,8 +151,13 @@ mod tests {
             .unwrap();
         assert!((e.values[i] - want).norm() < 1e-9 * w, "{:?}", e.values);
         let p = &e.participation[i];
-        assert!((p[0] - 0.5).abs() < 1e-6 && (p[1] - 0.5).abs() < 1e-6 && p[2] < 1e-9, "{p:?}");
-        let k = (0..3).find(|&k| (e.values[k].re + 1.0 / tau).abs() < 1e-9).unwrap();
+        assert!(
+            (p[0] - 0.5).abs() < 1e-6 && (p[1] - 0.5).abs() < 1e-6 && p[2] < 1e-9,
+            "{p:?}"
+        );
+        let k = (0..3)
+            .find(|&k| (e.values[k].re + 1.0 / tau).abs() < 1e-9)
+            .unwrap();
         assert!((e.participation[k][2] - 1.0).abs() < 1e-9);
     }
 }

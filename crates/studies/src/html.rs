@@ -20,8 +20,7 @@ var t='JavaScript error: '+m+' (line '+l+':'+c+')\\n';if(d){d.textContent+=t;}\
 document.documentElement.setAttribute('data-js-error',String(m));return false;};</script>";
 
 /// Marks the page as loaded (`data-ready="1"` on the root element) once its script ran.
-const READY: &str =
-    "<script>document.documentElement.setAttribute('data-ready','1');</script>";
+const READY: &str = "<script>document.documentElement.setAttribute('data-ready','1');</script>";
 
 /// HTML-escapes text.
 pub fn esc(s: &str) -> String {
@@ -61,13 +60,13 @@ impl Page {
     /// A section heading (listed in the navigation).
     pub fn h2(&mut self, id: &str, text: &str) -> &mut Self {
         self.nav.push((id.into(), text.into()));
-        let _ = write!(self.body, "<h2 id=\"{}\">{}</h2>\n", esc(id), esc(text));
+        let _ = writeln!(self.body, "<h2 id=\"{}\">{}</h2>", esc(id), esc(text));
         self
     }
 
     /// A paragraph of text.
     pub fn p(&mut self, text: &str) -> &mut Self {
-        let _ = write!(self.body, "<p>{}</p>\n", esc(text));
+        let _ = writeln!(self.body, "<p>{}</p>", esc(text));
         self
     }
 
@@ -108,10 +107,8 @@ impl Page {
     /// An inline SVG figure.
     pub fn figure(&mut self, svg: &str) -> &mut Self {
         // the SVG document's XML declaration is not allowed inside HTML
-        let s = svg
-            .find("<svg")
-            .map_or(svg, |i| &svg[i..]);
-        let _ = write!(self.body, "<div class=\"fig\">{s}</div>\n");
+        let s = svg.find("<svg").map_or(svg, |i| &svg[i..]);
+        let _ = writeln!(self.body, "<div class=\"fig\">{s}</div>");
         self
     }
 

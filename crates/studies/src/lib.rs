@@ -15,8 +15,8 @@
 
 pub mod closed;
 pub mod eig;
-pub mod html;
 pub mod error;
+pub mod html;
 pub mod linear;
 pub mod linstudy;
 pub mod margins;

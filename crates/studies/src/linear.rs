@@ -231,7 +231,8 @@ pub fn tip_error(m: &Model, x0: &[f64], x: &[f64], eta: &[f64; 6]) -> [f64; 3] {
         pose.point(&tip, &r_c, &r_e)
     };
     let p0 = at(x0, &[0.0; 6]);
-    let rw = gw_core::tip::walkway_rotation(&nalgebra::Matrix3::identity(), x0[sx::PSI], x0[sx::THETA]);
+    let rw =
+        gw_core::tip::walkway_rotation(&nalgebra::Matrix3::identity(), x0[sx::PSI], x0[sx::THETA]);
     let e = rw.transpose() * (at(x, eta) - p0);
     [e.x, e.y, e.z]
 }
@@ -276,7 +277,11 @@ pub fn linearise(m: &Model, d: &Data, brakes: Brakes) -> PlantLinear {
             b[(i, k)] = (fp[i] - fm[i]) / (2.0 * h);
         }
     }
-    let mut e = [DMatrix::zeros(n, 6), DMatrix::zeros(n, 6), DMatrix::zeros(n, 6)];
+    let mut e = [
+        DMatrix::zeros(n, 6),
+        DMatrix::zeros(n, 6),
+        DMatrix::zeros(n, 6),
+    ];
     if m.mode == Mode::Offshore {
         for (order, e_o) in e.iter_mut().enumerate() {
             for k in 0..6 {
@@ -305,7 +310,10 @@ pub fn linearise(m: &Model, d: &Data, brakes: Brakes) -> PlantLinear {
         let (mut xp, mut xm) = (x0.clone(), x0.clone());
         xp[j] += hj;
         xm[j] -= hj;
-        let (ep, em) = (tip_error(m, &x0, &xp, &[0.0; 6]), tip_error(m, &x0, &xm, &[0.0; 6]));
+        let (ep, em) = (
+            tip_error(m, &x0, &xp, &[0.0; 6]),
+            tip_error(m, &x0, &xm, &[0.0; 6]),
+        );
         for i in 0..3 {
             c_tip[(i, j)] = (ep[i] - em[i]) / (2.0 * hj);
         }

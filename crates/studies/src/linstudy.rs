@@ -19,7 +19,11 @@ use gw_core::model::sx;
 pub const DOFS: [&str; 6] = ["surge", "sway", "heave", "roll", "pitch", "yaw"];
 /// Names of the walkway axes of the tip error (x along the boom, y along the hinge, z normal)
 /// with their App. B log names.
-pub const AXES: [&str; 3] = ["walkway x (TLS err)", "walkway y (SL err)", "walkway z (LF err)"];
+pub const AXES: [&str; 3] = [
+    "walkway x (TLS err)",
+    "walkway y (SL err)",
+    "walkway z (LF err)",
+];
 /// Names of the PLC's axis loops.
 pub const LOOPS: [&str; 3] = ["luffing", "telescoping", "slewing"];
 
@@ -213,7 +217,11 @@ pub fn modes_study(op: &OperatingPoint, brakes: Brakes, ringing: bool) -> Result
             .map(|r| usize::from(r.test.probe == ringing::Probe::HookY));
         for (axis, name) in [(0usize, "x"), (1, "y")] {
             if let Some(md) = best(&plant, &[k + axis, k + 3 + axis]) {
-                let ring_name = if tested == Some(axis) { "hook pendulum" } else { "" };
+                let ring_name = if tested == Some(axis) {
+                    "hook pendulum"
+                } else {
+                    ""
+                };
                 checks.push(check(
                     &format!("hook pendulum (swing along global {name})"),
                     "√(g/l)/2π, l = the statically stretched hoist rope".into(),

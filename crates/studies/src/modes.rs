@@ -51,10 +51,18 @@ impl Mode {
         Mode {
             re: l.re,
             im: l.im.abs(),
-            f_n_hz: if oscillating { w / std::f64::consts::TAU } else { 0.0 },
+            f_n_hz: if oscillating {
+                w / std::f64::consts::TAU
+            } else {
+                0.0
+            },
             f_d_hz: l.im.abs() / std::f64::consts::TAU,
             damping: if w > 0.0 { -l.re / w } else { 0.0 },
-            time_constant_s: if l.re != 0.0 { -1.0 / l.re } else { f64::INFINITY },
+            time_constant_s: if l.re != 0.0 {
+                -1.0 / l.re
+            } else {
+                f64::INFINITY
+            },
             states,
             participation: p.to_vec(),
         }

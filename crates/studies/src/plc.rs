@@ -94,8 +94,10 @@ pub fn scan_point(m: &Model, d: &Data) -> ScanPoint {
         mru_valid: true,
         tip_acceleration: [0.0; 3],
     };
-    let mut state = PlcState::default();
-    state.last_out = d.applied;
+    let mut state = PlcState {
+        last_out: d.applied,
+        ..Default::default()
+    };
     // one scan locks the reference at the present tip (error zero there)
     control::scan(
         &params,

@@ -146,7 +146,9 @@ fn tick_on(v: f64, log: bool, span: f64) -> String {
         let d = need.min(6);
         format!("{v:.d$}")
     } else {
-        let d = ((2.0 - a.log10().floor()).max(0.0) as usize).max(need).min(6);
+        let d = ((2.0 - a.log10().floor()).max(0.0) as usize)
+            .max(need)
+            .min(6);
         format!("{v:.d$}")
     };
     // trim trailing zeros of a fraction
@@ -189,7 +191,10 @@ fn range(vals: impl Iterator<Item = f64>, log: bool) -> (f64, f64) {
 
 impl Figure {
     fn size(&self) -> (u32, u32) {
-        (WIDTH, TITLE_BAND + PANEL_HEIGHT * self.panels.len().max(1) as u32)
+        (
+            WIDTH,
+            TITLE_BAND + PANEL_HEIGHT * self.panels.len().max(1) as u32,
+        )
     }
 
     /// Renders to PNG bytes.
@@ -229,7 +234,11 @@ impl Figure {
         let style = TextStyle::from((FAMILY, 26).into_font())
             .color(&BLACK)
             .pos(Pos::new(HPos::Center, VPos::Center));
-        top.draw_text(&self.title, &style, (WIDTH as i32 / 2, TITLE_BAND as i32 / 2))?;
+        top.draw_text(
+            &self.title,
+            &style,
+            (WIDTH as i32 / 2, TITLE_BAND as i32 / 2),
+        )?;
         let areas = body.split_evenly((self.panels.len().max(1), 1));
         for (p, a) in self.panels.iter().zip(&areas) {
             draw_panel(p, a)?;
@@ -302,7 +311,10 @@ fn draw_panel<DB: DrawingBackend>(p: &Panel, area: &DrawingArea<DB, Shift>) -> R
         entries.push((BLACK, Kind::Line, "nominal".into()));
         return draw_legend(&legend, &entries, &p.notes);
     }
-    let (x0, x1) = range(p.series.iter().flat_map(|s| s.points.iter().map(|q| q.0)), p.x_log);
+    let (x0, x1) = range(
+        p.series.iter().flat_map(|s| s.points.iter().map(|q| q.0)),
+        p.x_log,
+    );
     let (y0, y1) = range(
         p.series
             .iter()
@@ -326,8 +338,16 @@ fn draw_panel<DB: DrawingBackend>(p: &Panel, area: &DrawingArea<DB, Shift>) -> R
         .axis_style(grey)
         .label_style((FAMILY, 14).into_font().color(&grey))
         .axis_desc_style((FAMILY, 15).into_font().color(&BLACK))
-        .x_labels(if xl { (x1 - x0).round() as usize + 1 } else { 14 })
-        .y_labels(if yl { (y1 - y0).round() as usize + 1 } else { 10 })
+        .x_labels(if xl {
+            (x1 - x0).round() as usize + 1
+        } else {
+            14
+        })
+        .y_labels(if yl {
+            (y1 - y0).round() as usize + 1
+        } else {
+            10
+        })
         .x_label_formatter(&move |v| tick_on(*v, xl, x1 - x0))
         .y_label_formatter(&move |v| tick_on(*v, yl, y1 - y0))
         .x_desc(p.x_label.as_str())

@@ -30,9 +30,10 @@ impl Source {
     pub fn label(&self) -> String {
         match self {
             Source::Quayside(id) => format!("quayside {id}"),
-            Source::File(p) => p
-                .file_name()
-                .map_or_else(|| p.display().to_string(), |n| n.to_string_lossy().into_owned()),
+            Source::File(p) => p.file_name().map_or_else(
+                || p.display().to_string(),
+                |n| n.to_string_lossy().into_owned(),
+            ),
         }
     }
 }

@@ -349,7 +349,11 @@ pub fn write_modes(dir: &Path, s: &ModesStudy) -> Result<()> {
 fn bode_figure(s: &BodeStudy, dof: usize) -> Figure {
     let r = &s.tip[dof];
     let rot = dof >= 3;
-    let (unit, scale) = if rot { ("m/deg", 1.0f64.to_radians()) } else { ("m/m", 1.0) };
+    let (unit, scale) = if rot {
+        ("m/deg", 1.0f64.to_radians())
+    } else {
+        ("m/m", 1.0)
+    };
     let mut gain = Panel {
         title: format!("Gain: tip error per unit {}", DOFS[dof]),
         x_label: "frequency [Hz]".into(),
@@ -376,7 +380,12 @@ fn bode_figure(s: &BodeStudy, dof: usize) -> Figure {
             label: format!("{} (linear)", AXES[k]),
             color: PALETTE[k],
             kind: Kind::Line,
-            points: s.freqs.iter().zip(&h).map(|(&f, z)| (f, z.norm() * scale)).collect(),
+            points: s
+                .freqs
+                .iter()
+                .zip(&h)
+                .map(|(&f, z)| (f, z.norm() * scale))
+                .collect(),
         });
         phase.series.push(Series {
             label: format!("{} (linear)", AXES[k]),
@@ -391,10 +400,17 @@ fn bode_figure(s: &BodeStudy, dof: usize) -> Figure {
             label: format!("{} (sine sweep of the full model)", AXES[k]),
             color: PALETTE[k],
             kind: Kind::Markers,
-            points: sw.points.iter().map(|p| (p.f_hz, p.h(k).norm() * scale)).collect(),
+            points: sw
+                .points
+                .iter()
+                .map(|p| (p.f_hz, p.h(k).norm() * scale))
+                .collect(),
         });
         // the sweep's phase on the branch of the linear curve at its frequency
-        let lin: Vec<C64> = s.tip[dof].response[k].iter().map(|&(a, b)| C64::new(a, b)).collect();
+        let lin: Vec<C64> = s.tip[dof].response[k]
+            .iter()
+            .map(|&(a, b)| C64::new(a, b))
+            .collect();
         let lin_ph = unwrap_deg(&lin);
         let pts = sw
             .points
@@ -436,7 +452,12 @@ fn bode_figure(s: &BodeStudy, dof: usize) -> Figure {
 
 fn loop_figure(s: &BodeStudy, k: usize) -> Figure {
     let l = &s.loops[k];
-    let f: Vec<f64> = s.freqs.iter().copied().filter(|&f| f < s.nyquist_hz).collect();
+    let f: Vec<f64> = s
+        .freqs
+        .iter()
+        .copied()
+        .filter(|&f| f < s.nyquist_hz)
+        .collect();
     let h: Vec<C64> = l.transfer.iter().map(|&(a, b)| C64::new(a, b)).collect();
     let mut gain = Panel {
         title: format!("{} loop: |L|", l.name),
@@ -449,7 +470,11 @@ fn loop_figure(s: &BodeStudy, k: usize) -> Figure {
         label: "loop transfer".into(),
         color: PALETTE[0],
         kind: Kind::Line,
-        points: f.iter().zip(&h).map(|(&f, z)| (f, 20.0 * z.norm().log10())).collect(),
+        points: f
+            .iter()
+            .zip(&h)
+            .map(|(&f, z)| (f, 20.0 * z.norm().log10()))
+            .collect(),
     });
     gain.hlines.push((0.0, "0 dB".into(), GREY));
     let mut phase = Panel {
@@ -468,15 +493,30 @@ fn loop_figure(s: &BodeStudy, k: usize) -> Figure {
     phase.hlines.push((-180.0, "−180°".into(), GREY));
     let m = &l.margins;
     if let Some(fc) = m.gain_crossover_hz {
-        gain.vlines.push((fc, format!("gain crossover {fc:.3} Hz"), RED));
-        phase.vlines.push((fc, format!("phase margin {:.1}°", m.phase_deg.unwrap_or(f64::NAN)), RED));
+        gain.vlines
+            .push((fc, format!("gain crossover {fc:.3} Hz"), RED));
+        phase.vlines.push((
+            fc,
+            format!("phase margin {:.1}°", m.phase_deg.unwrap_or(f64::NAN)),
+            RED,
+        ));
     }
     if let Some(fp) = m.phase_crossover_hz {
-        gain.vlines.push((fp, format!("gain margin {:.1} dB at {fp:.3} Hz", m.gain_db.unwrap_or(f64::NAN)), PALETTE[1]));
+        gain.vlines.push((
+            fp,
+            format!(
+                "gain margin {:.1} dB at {fp:.3} Hz",
+                m.gain_db.unwrap_or(f64::NAN)
+            ),
+            PALETTE[1],
+        ));
     }
     Figure {
         stem: format!("loop_{}", l.name),
-        title: format!("Loop transfer of the {} axis (loop cut at its applied set point)", l.name),
+        title: format!(
+            "Loop transfer of the {} axis (loop cut at its applied set point)",
+            l.name
+        ),
         panels: vec![gain, phase],
     }
 }
@@ -537,7 +577,11 @@ pub fn write_bode(dir: &Path, s: &BodeStudy) -> Result<()> {
     output::write(
         dir,
         "loops.csv",
-        output::csv(&["axis", "frequency [Hz]", "gain [dB]", "phase [deg]"], &lrows).as_bytes(),
+        output::csv(
+            &["axis", "frequency [Hz]", "gain [dB]", "phase [deg]"],
+            &lrows,
+        )
+        .as_bytes(),
     )?;
     let mrows: Vec<Vec<String>> = s
         .loops
@@ -645,7 +689,10 @@ pub fn write_bode(dir: &Path, s: &BodeStudy) -> Result<()> {
         &rows,
     );
     if let Some(sw) = &s.sweep {
-        page.h2("sweep", "Linear response against sine sweeps of the full model");
+        page.h2(
+            "sweep",
+            "Linear response against sine sweeps of the full model",
+        );
         page.p(&format!(
             "{} amplitude {} {} per frequency, {} compared.",
             DOFS[sw.spec.dof],
@@ -751,7 +798,12 @@ pub fn write_tune(dir: &Path, r: &crate::tune::TuneResult) -> Result<()> {
         v.push(e.accepted.to_string());
         v
     };
-    let rows: Vec<Vec<String>> = r.history.iter().enumerate().map(|(i, e)| row(i, e)).collect();
+    let rows: Vec<Vec<String>> = r
+        .history
+        .iter()
+        .enumerate()
+        .map(|(i, e)| row(i, e))
+        .collect();
     let hdr: Vec<&str> = header.iter().map(String::as_str).collect();
     output::write(dir, "tune_history.csv", output::csv(&hdr, &rows).as_bytes())?;
     let cmp_rows: Vec<Vec<String>> = [("baseline", &r.baseline), ("tuned", &r.best)]
@@ -841,16 +893,27 @@ pub fn write_tune(dir: &Path, r: &crate::tune::TuneResult) -> Result<()> {
         v.extend(e.values.iter().map(|x| Cell::N(format!("{x:.4}"))));
         for (_, m) in &e.margins {
             v.push(Cell::N(m.gain_db.map_or("∞".into(), |g| format!("{g:.1}"))));
-            v.push(Cell::N(m.phase_deg.map_or("–".into(), |g| format!("{g:.1}"))));
+            v.push(Cell::N(
+                m.phase_deg.map_or("–".into(), |g| format!("{g:.1}")),
+            ));
         }
         let m = e.run;
-        v.push(Cell::N(m.map_or("–".into(), |m| format!("{:.2}", 1e3 * m.tip_error_mpm_m))));
-        v.push(Cell::N(m.map_or("–".into(), |m| format!("{:.2}", 1e3 * m.tip_error_rms_m))));
-        v.push(Cell::N(m.map_or("–".into(), |m| format!("{:.1}", m.power_peak_w / 1e3))));
+        v.push(Cell::N(m.map_or("–".into(), |m| {
+            format!("{:.2}", 1e3 * m.tip_error_mpm_m)
+        })));
+        v.push(Cell::N(m.map_or("–".into(), |m| {
+            format!("{:.2}", 1e3 * m.tip_error_rms_m)
+        })));
+        v.push(Cell::N(m.map_or("–".into(), |m| {
+            format!("{:.1}", m.power_peak_w / 1e3)
+        })));
         v
     };
     let hd: Vec<&str> = head.iter().map(String::as_str).collect();
-    page.table(&hd, &[cells("baseline", &r.baseline), cells("tuned", &r.best)]);
+    page.table(
+        &hd,
+        &[cells("baseline", &r.baseline), cells("tuned", &r.best)],
+    );
     page.p(&format!(
         "Tip error MPM over the search record: {:.2} mm → {:.2} mm ({:+.1} %).",
         1e3 * r.baseline.objective(),
@@ -948,7 +1011,11 @@ pub fn write_sensitivity(dir: &Path, r: &crate::sensitivity::SensResult) -> Resu
     let mut rrows = Vec::new();
     for (o, (name, _)) in OUTPUTS.iter().enumerate() {
         for (rank, &i) in r.ranking[o].iter().enumerate() {
-            rrows.push(vec![(*name).into(), (rank + 1).to_string(), text(&r.params[i].label)]);
+            rrows.push(vec![
+                (*name).into(),
+                (rank + 1).to_string(),
+                text(&r.params[i].label),
+            ]);
         }
     }
     output::write(

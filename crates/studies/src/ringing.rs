@@ -259,7 +259,11 @@ pub fn standard_tests(m: &Model, d: &Data) -> Vec<StepTest> {
             name: "hook pendulum".into(),
             dof: across,
             acceleration: 0.05,
-            probe: if across == 0 { Probe::HookX } else { Probe::HookY },
+            probe: if across == 0 {
+                Probe::HookX
+            } else {
+                Probe::HookY
+            },
             skip: 1.0,
             window: 30.0,
             sample: 0.05,
@@ -397,10 +401,19 @@ mod tests {
             .collect();
         let c = matrix_pencil(&y, dt, 8);
         let f1 = 2.4 * (1.0f64 - 0.01).sqrt();
-        let a = c.iter().find(|c| (c.f_hz - f1).abs() < 1e-3).expect("2.4 Hz");
-        assert!((a.damping - 0.1).abs() < 1e-6 && (a.amplitude - 3.0).abs() < 1e-6, "{a:?}");
+        let a = c
+            .iter()
+            .find(|c| (c.f_hz - f1).abs() < 1e-3)
+            .expect("2.4 Hz");
+        assert!(
+            (a.damping - 0.1).abs() < 1e-6 && (a.amplitude - 3.0).abs() < 1e-6,
+            "{a:?}"
+        );
         let f2 = 5.3 * (1.0f64 - 0.04).sqrt();
-        let b = c.iter().find(|c| (c.f_hz - f2).abs() < 1e-3).expect("5.3 Hz");
+        let b = c
+            .iter()
+            .find(|c| (c.f_hz - f2).abs() < 1e-3)
+            .expect("5.3 Hz");
         assert!((b.damping - 0.2).abs() < 1e-6, "{b:?}");
     }
 
@@ -438,7 +451,10 @@ mod tests {
         let fd = wd / std::f64::consts::TAU;
         let plain = crossings(&rec).unwrap();
         let c = dominant(&rec).unwrap();
-        assert!((plain.f_hz / fd - 1.0).abs() > 0.03, "the drift biases: {plain:?}");
+        assert!(
+            (plain.f_hz / fd - 1.0).abs() > 0.03,
+            "the drift biases: {plain:?}"
+        );
         assert!((c.f_hz / fd - 1.0).abs() < 0.01, "{c:?} vs {fd}");
     }
 }

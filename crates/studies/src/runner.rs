@@ -58,7 +58,12 @@ pub struct Batch<R> {
 
 /// Runs the plan, resuming from `file`; at most `limit` new runs (`None`: all). `f` runs one
 /// specification; its errors stop the batch (the finished lines stay in the file).
-pub fn run<S, R, F>(file: &Path, plan: &[Planned<S>], limit: Option<usize>, f: F) -> Result<Batch<R>>
+pub fn run<S, R, F>(
+    file: &Path,
+    plan: &[Planned<S>],
+    limit: Option<usize>,
+    f: F,
+) -> Result<Batch<R>>
 where
     S: Sync,
     R: Serialize + DeserializeOwned + Send + Clone,
@@ -146,7 +151,10 @@ mod tests {
         let b = run(&file, &plan, Some(4), sq).unwrap();
         assert_eq!((b.reused, b.ran), (0, 4));
         // an interrupted write
-        let mut f = std::fs::OpenOptions::new().append(true).open(&file).unwrap();
+        let mut f = std::fs::OpenOptions::new()
+            .append(true)
+            .open(&file)
+            .unwrap();
         write!(f, "{{\"id\":5,\"key\":\"k5\",\"res").unwrap();
         drop(f);
         let b = run(&file, &plan, None, sq).unwrap();

@@ -276,10 +276,7 @@ impl SampledLoop {
     }
 
     /// The interval integrals at ω > 0: (Γ_w, J₀, J_Γ, J_w) (module docs), balanced.
-    fn integrals(
-        &self,
-        w: f64,
-    ) -> (DMatrix<C64>, DMatrix<C64>, DMatrix<C64>, DMatrix<C64>) {
+    fn integrals(&self, w: f64) -> (DMatrix<C64>, DMatrix<C64>, DMatrix<C64>, DMatrix<C64>) {
         let n = self.n;
         let t = self.period;
         let jw = C64::new(0.0, w);
@@ -292,7 +289,10 @@ impl SampledLoop {
         let eye = DMatrix::<C64>::identity(n, n);
         let em = C64::from_polar(1.0, -w * t);
         let ep = C64::from_polar(1.0, w * t);
-        let solve = |rhs: DMatrix<C64>| lu.solve(&rhs).unwrap_or_else(|| rhs.map(|_| C64::new(f64::NAN, 0.0)));
+        let solve = |rhs: DMatrix<C64>| {
+            lu.solve(&rhs)
+                .unwrap_or_else(|| rhs.map(|_| C64::new(f64::NAN, 0.0)))
+        };
         let gw = solve(&phi - &eye * ep);
         let j0 = solve(&phi * em - &eye);
         let jg = solve(cplx(&self.gamma) * em + cplx(&self.b) * ((em - 1.0) / jw));
@@ -329,7 +329,10 @@ impl SampledLoop {
         for i in 0..n {
             rhs[i] += base[i];
         }
-        let zs = lhs.lu().solve(&rhs).unwrap_or_else(|| DVector::from_element(nz, C64::new(f64::NAN, 0.0)));
+        let zs = lhs
+            .lu()
+            .solve(&rhs)
+            .unwrap_or_else(|| DVector::from_element(nz, C64::new(f64::NAN, 0.0)));
         let x = zs.rows(0, n).into_owned();
         let uu = cplx(&u) * &zs + cplx(&um) * &mv;
         let xbar = (&j0 * &x + &jg * &uu + &jw * &ehat) / C64::new(t, 0.0);

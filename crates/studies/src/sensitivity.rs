@@ -96,7 +96,9 @@ pub fn from_doc(d: &Doc, path: &Path) -> Result<SensSpec> {
     for i in 0..n {
         let k = format!("sensitivity.parameters[{i}]");
         let key = d.str(&format!("{k}.key"))?;
-        let label = d.str_opt(&format!("{k}.label"))?.unwrap_or_else(|| key.clone());
+        let label = d
+            .str_opt(&format!("{k}.label"))?
+            .unwrap_or_else(|| key.clone());
         let range = studyfile::pair(d, &format!("{k}.range"))?;
         if !(range[0] > 0.0 && range[0] < range[1]) {
             return Err(d
@@ -119,7 +121,9 @@ pub fn from_doc(d: &Doc, path: &Path) -> Result<SensSpec> {
                     .into());
             }
         } else {
-            let canonical = base.canonical(&key).map_err(|m| d.err(&format!("{k}.key"), m))?;
+            let canonical = base
+                .canonical(&key)
+                .map_err(|m| d.err(&format!("{k}.key"), m))?;
             match base.find(&canonical) {
                 Some(node) if studyfile::scaled(node, 1.0).is_some() => {}
                 Some(_) => {
@@ -150,7 +154,10 @@ pub fn from_doc(d: &Doc, path: &Path) -> Result<SensSpec> {
     let levels = studyfile::count(d, "sensitivity.levels", 4)?;
     if levels < 2 || levels % 2 != 0 {
         return Err(d
-            .err("sensitivity.levels", format!("expected an even number ≥ 2, got {levels}"))
+            .err(
+                "sensitivity.levels",
+                format!("expected an even number ≥ 2, got {levels}"),
+            )
             .into());
     }
     let spec = SensSpec {
@@ -278,7 +285,9 @@ pub fn plan(spec: &SensSpec) -> (Vec<Planned<Point>>, Vec<Trajectory>) {
 /// FNV-1a, 64 bit (Fowler, Noll & Vo; IETF draft-eastlake-fnv): a fingerprint of the
 /// inputs, so that a changed scenario or parameter file never reuses stale runs.
 fn fnv1a(h: u64, bytes: &[u8]) -> u64 {
-    bytes.iter().fold(h, |h, &b| (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3))
+    bytes
+        .iter()
+        .fold(h, |h, &b| (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3))
 }
 
 /// Fingerprint of what a run depends on besides its factors: the scenario file's (or the
@@ -291,8 +300,12 @@ fn inputs_digest(spec: &SensSpec) -> String {
         Source::File(p) => fnv1a(h, &std::fs::read(p).unwrap_or_default()),
     };
     h = match &spec.scenario.params {
-        gw_scenario::scenario::ParamsSource::Builtin => fnv1a(h, gw_scenario::BUILTIN_PARAMS.as_bytes()),
-        gw_scenario::scenario::ParamsSource::File(p) => fnv1a(h, &std::fs::read(p).unwrap_or_default()),
+        gw_scenario::scenario::ParamsSource::Builtin => {
+            fnv1a(h, gw_scenario::BUILTIN_PARAMS.as_bytes())
+        }
+        gw_scenario::scenario::ParamsSource::File(p) => {
+            fnv1a(h, &std::fs::read(p).unwrap_or_default())
+        }
     };
     format!("{h:016x}")
 }
@@ -547,9 +560,21 @@ mod tests {
     #[test]
     fn morris_and_tornado_of_a_linear_model() {
         let params = vec![
-            SensParam { key: "a".into(), label: "a".into(), range: [0.5, 1.5] },
-            SensParam { key: "b".into(), label: "b".into(), range: [0.8, 1.2] },
-            SensParam { key: "c".into(), label: "c".into(), range: [0.9, 1.1] },
+            SensParam {
+                key: "a".into(),
+                label: "a".into(),
+                range: [0.5, 1.5],
+            },
+            SensParam {
+                key: "b".into(),
+                label: "b".into(),
+                range: [0.8, 1.2],
+            },
+            SensParam {
+                key: "c".into(),
+                label: "c".into(),
+                range: [0.9, 1.1],
+            },
         ];
         let coef = [2.0, -30.0, 1.0];
         let spec = SensSpec {
@@ -578,8 +603,8 @@ mod tests {
             })
             .collect();
         let r = assemble(&spec, &res, &traj);
-        for i in 0..3 {
-            let want = coef[i] * (spec.params[i].range[1] - spec.params[i].range[0]);
+        for (i, a) in coef.iter().enumerate() {
+            let want = a * (spec.params[i].range[1] - spec.params[i].range[0]);
             assert!((r.morris[i].mu[0] - want).abs() < 1e-9, "{:?}", r.morris[i]);
             assert!((r.morris[i].mu_star[0] - want.abs()).abs() < 1e-9);
             assert!(r.morris[i].sigma[0].abs() < 1e-9);

@@ -247,12 +247,19 @@ pub fn execute(
             }
             if let Some(sw) = &s.sweep {
                 let g = sw.gain_error_db.iter().fold(0.0f64, |a, b| a.max(b.abs()));
-                let ph = sw.phase_error_deg.iter().fold(0.0f64, |a, b| a.max(b.abs()));
+                let ph = sw
+                    .phase_error_deg
+                    .iter()
+                    .fold(0.0f64, |a, b| a.max(b.abs()));
                 lines.push(format!(
                     "sine sweep of the full model vs linear: at most {g:.2} dB and {ph:.2}°"
                 ));
             }
-            let margins: Vec<_> = s.loops.iter().map(|l| (l.name.clone(), l.margins.clone())).collect();
+            let margins: Vec<_> = s
+                .loops
+                .iter()
+                .map(|l| (l.name.clone(), l.margins.clone()))
+                .collect();
             serde_json::json!({ "margins": margins, "sweep_gain_error_db": s.sweep.as_ref().map(|w| w.gain_error_db.clone()), "sweep_phase_error_deg": s.sweep.as_ref().map(|w| w.phase_error_deg.clone()) })
         }
         Kind::Tune(spec) => {

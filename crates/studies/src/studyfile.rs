@@ -44,7 +44,10 @@ pub fn common(d: &Doc, path: &Path) -> Result<Common> {
         (None, Some(id)) => Source::Quayside(id),
         (Some(_), Some(_)) => {
             return Err(d
-                .err("study.quayside", "give either `scenario` or `quayside`, not both")
+                .err(
+                    "study.quayside",
+                    "give either `scenario` or `quayside`, not both",
+                )
                 .into())
         }
         (None, None) => {
@@ -107,15 +110,22 @@ pub fn quantity(
         _ => {
             return Err(d.err(
                 key,
-                format!("expected a number or {{ value, unit }} with unit one of {}", accepted()),
+                format!(
+                    "expected a number or {{ value, unit }} with unit one of {}",
+                    accepted()
+                ),
             ))
         }
     };
     if !v.is_finite() {
         return Err(d.err(key, "must be a finite number"));
     }
-    let f = factor(&unit)
-        .ok_or_else(|| d.err(key, format!("unit `{unit}` not accepted here; use one of {}", accepted())))?;
+    let f = factor(&unit).ok_or_else(|| {
+        d.err(
+            key,
+            format!("unit `{unit}` not accepted here; use one of {}", accepted()),
+        )
+    })?;
     Ok(Some(v * f))
 }
 
@@ -161,7 +171,11 @@ pub fn count(d: &Doc, key: &str, default: usize) -> std::result::Result<usize, F
 pub fn scaled(n: &Node, factor: f64) -> Option<Node> {
     let val = match &n.val {
         Val::Num(v) => Val::Num(v * factor),
-        Val::Arr(a) => Val::Arr(a.iter().map(|e| scaled(e, factor)).collect::<Option<Vec<_>>>()?),
+        Val::Arr(a) => Val::Arr(
+            a.iter()
+                .map(|e| scaled(e, factor))
+                .collect::<Option<Vec<_>>>()?,
+        ),
         Val::Tab(t) => {
             let mut out = Vec::with_capacity(t.len());
             let mut any = false;

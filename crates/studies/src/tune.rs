@@ -276,7 +276,11 @@ pub fn from_doc(d: &Doc, path: &Path) -> Result<TuneSpec> {
                     &base,
                     format!(
                         "`{k}` is not tuned by this study (tuned: {})",
-                        params.iter().map(|p| p.key.as_str()).collect::<Vec<_>>().join(", ")
+                        params
+                            .iter()
+                            .map(|p| p.key.as_str())
+                            .collect::<Vec<_>>()
+                            .join(", ")
                     ),
                 )
                 .into());
@@ -286,9 +290,7 @@ pub fn from_doc(d: &Doc, path: &Path) -> Result<TuneSpec> {
         p.bounds[0] = d.num_or(&format!("{base}.min"), Dim::Dimensionless, p.bounds[0])?;
         p.bounds[1] = d.num_or(&format!("{base}.max"), Dim::Dimensionless, p.bounds[1])?;
         if !(p.step > 0.0 && p.bounds[0] <= p.start && p.start <= p.bounds[1]) {
-            return Err(d
-                .err(&base, "needs step > 0 and min ≤ start ≤ max")
-                .into());
+            return Err(d.err(&base, "needs step > 0 and min ≤ start ≤ max").into());
         }
         if p.log && p.bounds[0] <= 0.0 {
             return Err(d.err(&base, "a positive gain needs min > 0").into());
@@ -373,7 +375,8 @@ impl Context<'_> {
         let margins = self.margins(&m);
         let margins_ok = self.margins_ok(&margins);
         let run = if margins_ok || iteration == 0 {
-            let r = gw_run::Run::from_data(&m, self.settled.clone()).finish(&mut gw_run::NoRecorder);
+            let r =
+                gw_run::Run::from_data(&m, self.settled.clone()).finish(&mut gw_run::NoRecorder);
             match r {
                 Ok(r) => Some(metrics(&r)),
                 // a candidate that makes the model fail is infeasible, not a failed study
@@ -385,7 +388,9 @@ impl Context<'_> {
         };
         let feasible = margins_ok
             && run.is_some_and(|r| {
-                r.saturated_s.iter().all(|&s| s <= self.spec.max_saturated_s)
+                r.saturated_s
+                    .iter()
+                    .all(|&s| s <= self.spec.max_saturated_s)
                     && r.power_peak_w <= power_max
             });
         Ok(Evaluation {
@@ -417,14 +422,17 @@ pub fn tune(spec: &TuneSpec, say: &(dyn Fn(&str) + Sync)) -> Result<TuneResult> 
     };
     let x0: Vec<f64> = spec.params.iter().map(|p| p.start).collect();
     let mut base = ctx.evaluate(&x0, 0, f64::INFINITY)?;
-    let base_run = base.run.ok_or_else(|| {
-        StudyError::Usage("the baseline run produced no result".into())
-    })?;
+    let base_run = base
+        .run
+        .ok_or_else(|| StudyError::Usage("the baseline run produced no result".into()))?;
     let power_max = spec
         .max_power_w
         .unwrap_or(POWER_ALLOWANCE * base_run.power_peak_w);
     base.feasible = base.margins_ok
-        && base_run.saturated_s.iter().all(|&s| s <= spec.max_saturated_s)
+        && base_run
+            .saturated_s
+            .iter()
+            .all(|&s| s <= spec.max_saturated_s)
         && base_run.power_peak_w <= power_max;
     base.accepted = true;
     say(&format!(
@@ -471,7 +479,11 @@ pub fn tune(spec: &TuneSpec, say: &(dyn Fn(&str) + Sync)) -> Result<TuneResult> 
             .iter()
             .enumerate()
             .filter(|(_, e)| e.objective() < f_cur)
-            .min_by(|a, b| a.1.objective().total_cmp(&b.1.objective()).then(a.0.cmp(&b.0)))
+            .min_by(|a, b| {
+                a.1.objective()
+                    .total_cmp(&b.1.objective())
+                    .then(a.0.cmp(&b.0))
+            })
             .map(|(i, _)| i);
         let n_before = history.len();
         history.extend(evals);

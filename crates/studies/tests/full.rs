@@ -27,14 +27,34 @@ fn modes_and_bode_reports_render() {
         "[study]\nkind = \"modes\"\nquayside = \"13100\"\n",
     );
     let out = tmp.path().join("modes");
-    assert!(matches!(execute(&m, &out, &tmp.path().join("j1"), None), Outcome::Done(_)));
-    for f in ["checks.csv", "modes_plant.csv", "modes_closed_loop.csv", "state_space.json", "modes_map.png", "ringing_oil_column.svg", "study.json"] {
+    assert!(matches!(
+        execute(&m, &out, &tmp.path().join("j1"), None),
+        Outcome::Done(_)
+    ));
+    for f in [
+        "checks.csv",
+        "modes_plant.csv",
+        "modes_closed_loop.csv",
+        "state_space.json",
+        "modes_map.png",
+        "ringing_oil_column.svg",
+        "study.json",
+    ] {
         assert!(out.join(f).is_file(), "{f}");
     }
     // the checks table holds the numbers of the study (independently re-read)
     let checks = std::fs::read_to_string(out.join("checks.csv")).unwrap();
-    let oil: Vec<&str> = checks.lines().find(|l| l.starts_with("oil column")).unwrap().split(',').collect();
-    let (cf, lin, err): (f64, f64, f64) = (oil[1].parse().unwrap(), oil[2].parse().unwrap(), oil[5].parse().unwrap());
+    let oil: Vec<&str> = checks
+        .lines()
+        .find(|l| l.starts_with("oil column"))
+        .unwrap()
+        .split(',')
+        .collect();
+    let (cf, lin, err): (f64, f64, f64) = (
+        oil[1].parse().unwrap(),
+        oil[2].parse().unwrap(),
+        oil[5].parse().unwrap(),
+    );
     assert!((100.0 * (lin / cf - 1.0) - err).abs() < 1e-6, "{oil:?}");
     renders(&out, "modes");
     let b = file(
@@ -43,9 +63,16 @@ fn modes_and_bode_reports_render() {
         "[study]\nkind = \"bode\"\nquayside = \"13100\"\n[bode]\nf_min = 0.05\nf_max = 2\nper_decade = 10\n",
     );
     let out = tmp.path().join("bode");
-    assert!(matches!(execute(&b, &out, &tmp.path().join("j2"), None), Outcome::Done(_)));
+    assert!(matches!(
+        execute(&b, &out, &tmp.path().join("j2"), None),
+        Outcome::Done(_)
+    ));
     let margins = std::fs::read_to_string(out.join("margins.csv")).unwrap();
-    let axes: Vec<&str> = margins.lines().skip(1).map(|l| l.split(',').next().unwrap()).collect();
+    let axes: Vec<&str> = margins
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').next().unwrap())
+        .collect();
     assert_eq!(axes, ["luffing", "telescoping", "slewing"]);
     renders(&out, "bode");
 }
@@ -91,7 +118,10 @@ fn tuning_improves_the_mpm_over_the_scenario_gains_with_margins_kept() {
         );
     }
     let m = sc2.compile().unwrap();
-    let run = gw_run::Run::new(&m).unwrap().finish(&mut gw_run::NoRecorder).unwrap();
+    let run = gw_run::Run::new(&m)
+        .unwrap()
+        .finish(&mut gw_run::NoRecorder)
+        .unwrap();
     let mpm = run.stats.tracks[0].mpm().unwrap();
     assert!(
         (mpm / r.best.objective() - 1.0).abs() < 1e-9,
@@ -139,13 +169,26 @@ range = [0.5, 4.0]
 fn sensitivity_ranks_is_deterministic_and_resumes() {
     let tmp = tempfile::tempdir().unwrap();
     let f = sens_file(tmp.path());
-    let (a, b, c) = (tmp.path().join("a"), tmp.path().join("b"), tmp.path().join("c"));
+    let (a, b, c) = (
+        tmp.path().join("a"),
+        tmp.path().join("b"),
+        tmp.path().join("c"),
+    );
     let planned = 1 + 2 * 3 + 2 * (3 + 1);
-    assert!(matches!(execute(&f, &a, &tmp.path().join("ja"), None), Outcome::Done(_)));
+    assert!(matches!(
+        execute(&f, &a, &tmp.path().join("ja"), None),
+        Outcome::Done(_)
+    ));
     // one thread
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
     pool.install(|| {
-        assert!(matches!(execute(&f, &b, &tmp.path().join("jb"), None), Outcome::Done(_)))
+        assert!(matches!(
+            execute(&f, &b, &tmp.path().join("jb"), None),
+            Outcome::Done(_)
+        ))
     });
     same_files(&a, &b, "two runs (default and one thread)");
     // interrupted after 6 runs, then resumed
@@ -163,7 +206,9 @@ fn sensitivity_ranks_is_deterministic_and_resumes() {
     // the tornado's bulk modulus at its low factor, run independently with the value written
     // as a --set override (nominal 1.0e9 Pa, thesis §8.4)
     let st = study::read(&f).unwrap();
-    let Kind::Sensitivity(spec) = &st.kind else { panic!() };
+    let Kind::Sensitivity(spec) = &st.kind else {
+        panic!()
+    };
     let mut sc = spec.scenario.clone();
     sc.duration = 20.0;
     sc.overrides.push(

@@ -59,7 +59,10 @@ fn modes_of_13100_start_against_closed_forms_and_ringing() {
             assert!((m.f_d_hz - fd).abs() < 1e-9 * m.f_n_hz, "{m:?}");
         }
     }
-    assert!(s.closed_loop_max_multiplier < 1.0, "the closed loop of 13100 is stable");
+    assert!(
+        s.closed_loop_max_multiplier < 1.0,
+        "the closed loop of 13100 is stable"
+    );
     for name in ["oil column", "rope mode"] {
         let c = check(&s, name);
         assert!(c.closed_form_error.abs() < MODE_TOL, "{c:?}");
@@ -90,7 +93,11 @@ fn hook_pendulum_of_21050_against_closed_form_and_ringing() {
     let g = op.model.gravity;
     let l = h.rope_length * (1.0 + h.mass * g / h.ea);
     let f_p = (g / l).sqrt() / std::f64::consts::TAU;
-    assert!((c.closed_form_hz / f_p - 1.0).abs() < 1e-3, "{} vs {f_p}", c.closed_form_hz);
+    assert!(
+        (c.closed_form_hz / f_p - 1.0).abs() < 1e-3,
+        "{} vs {f_p}",
+        c.closed_form_hz
+    );
     assert!((c.linear_hz / f_p - 1.0).abs() < MODE_TOL, "{c:?}");
     let tested = s
         .checks
@@ -99,7 +106,11 @@ fn hook_pendulum_of_21050_against_closed_form_and_ringing() {
         .find(|c| c.ringing_hz.is_some())
         .expect("one swing direction rung");
     assert!(tested.ringing_error.unwrap().abs() < MODE_TOL, "{tested:?}");
-    let r = s.ringing.iter().find(|r| r.test.name == "hook pendulum").unwrap();
+    let r = s
+        .ringing
+        .iter()
+        .find(|r| r.test.name == "hook pendulum")
+        .unwrap();
     let f = peak_frequency(&r.record, 0.05);
     assert!((f / tested.linear_damped_hz - 1.0).abs() < MODE_TOL, "{f}");
     for name in ["oil column", "rope mode"] {
@@ -132,7 +143,10 @@ fn bode_roll_to_luffing_tip_error_against_sine_sweeps_to_1_hz() {
     assert_eq!(names, ["luffing", "telescoping", "slewing"]);
     for l in &s.loops {
         let m = &l.margins;
-        assert!(m.gain_db.unwrap() > 6.0 && m.phase_deg.unwrap() > 45.0, "{m:?}");
+        assert!(
+            m.gain_db.unwrap() > 6.0 && m.phase_deg.unwrap() > 45.0,
+            "{m:?}"
+        );
         assert!(m.delay_s.unwrap() > 0.0);
     }
 }

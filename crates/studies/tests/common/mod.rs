@@ -77,31 +77,56 @@ fn headless(chrome: &Path, profile: &Path, extra: &[String], url: &str) -> std::
 /// `GW_STUDIES_KEEP=<dir>` keeps the screenshot as `<dir>/<name>.png`.
 pub fn renders(dir: &Path, name: &str) {
     let html = std::fs::read_to_string(dir.join("report.html")).unwrap();
-    for bad in ["src=\"http", "href=\"http", "src=\"file", "<link ", "<img src=\""] {
-        assert!(!html.contains(bad), "{name}: the page is not self-contained ({bad})");
+    for bad in [
+        "src=\"http",
+        "href=\"http",
+        "src=\"file",
+        "<link ",
+        "<img src=\"",
+    ] {
+        assert!(
+            !html.contains(bad),
+            "{name}: the page is not self-contained ({bad})"
+        );
     }
     let Some(chrome) = chromium() else {
         eprintln!("SKIPPED: chromium not found (/usr/bin/chromium or $CHROMIUM); install it with `apt-get install -y chromium`");
         return;
     };
     let tmp = tempfile::tempdir().unwrap();
-    let url = format!("file://{}", dir.join("report.html").canonicalize().unwrap().display());
+    let url = format!(
+        "file://{}",
+        dir.join("report.html").canonicalize().unwrap().display()
+    );
     let dom = headless(
         &chrome,
         &tmp.path().join("p1"),
         &["--virtual-time-budget=3000".into(), "--dump-dom".into()],
         &url,
     );
-    assert!(dom.status.success(), "{name}: chromium failed: {}", String::from_utf8_lossy(&dom.stderr));
+    assert!(
+        dom.status.success(),
+        "{name}: chromium failed: {}",
+        String::from_utf8_lossy(&dom.stderr)
+    );
     let text = String::from_utf8_lossy(&dom.stdout);
-    assert!(!text.contains("data-js-error="), "{name}: JavaScript error in the page");
-    assert!(text.contains("data-ready=\"1\""), "{name}: the page's script did not run");
+    assert!(
+        !text.contains("data-js-error="),
+        "{name}: JavaScript error in the page"
+    );
+    assert!(
+        text.contains("data-ready=\"1\""),
+        "{name}: the page's script did not run"
+    );
     assert!(text.contains("<svg"), "{name}: no figure in the page");
     let shot = tmp.path().join("shot.png");
     let out = headless(
         &chrome,
         &tmp.path().join("p2"),
-        &[format!("--screenshot={}", shot.display()), "--window-size=1400,2000".into()],
+        &[
+            format!("--screenshot={}", shot.display()),
+            "--window-size=1400,2000".into(),
+        ],
         &url,
     );
     assert!(out.status.success(), "{name}: screenshot failed");
