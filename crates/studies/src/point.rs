@@ -107,9 +107,9 @@ pub fn operating_point(sc: &Scenario, label: &str, at: Option<f64>) -> Result<Op
     };
     let label = format!(
         "{label}, {where_}: slew {:.1}°, luff {:.2}°, stroke {:.3} m{}",
-        x[sx::PSI].to_degrees(),
-        x[sx::THETA].to_degrees(),
-        x[sx::S],
+        unsigned_zero(x[sx::PSI].to_degrees(), 1),
+        unsigned_zero(x[sx::THETA].to_degrees(), 2),
+        unsigned_zero(x[sx::S], 3),
         if m.hook.is_some() { ", hook load" } else { "" }
     );
     Ok(OperatingPoint {
@@ -118,4 +118,10 @@ pub fn operating_point(sc: &Scenario, label: &str, at: Option<f64>) -> Result<Op
         label,
         at,
     })
+}
+
+/// `v` rounded to `decimals`, with a rounded −0 as +0 (so a label never reads `-0.00`).
+fn unsigned_zero(v: f64, decimals: i32) -> f64 {
+    let f = 10f64.powi(decimals);
+    (v * f).round() / f + 0.0
 }

@@ -1064,8 +1064,8 @@ pub fn write_sensitivity(dir: &Path, r: &crate::sensitivity::SensResult) -> Resu
                 Cell::N(format!("{:.2}–{:.2}", t.range[0], t.range[1])),
                 Cell::N(format!("{:.3}", t.values[0][0] * scale[0].0)),
                 Cell::N(format!("{:.3}", t.values[0][1] * scale[0].0)),
-                Cell::N(format!("{:.1}", t.values[1][0] * scale[1].0)),
-                Cell::N(format!("{:.1}", t.values[1][1] * scale[1].0)),
+                Cell::N(format!("{:.3}", t.values[1][0] * scale[1].0)),
+                Cell::N(format!("{:.3}", t.values[1][1] * scale[1].0)),
             ]
         })
         .collect();
@@ -1120,8 +1120,8 @@ pub fn write_sensitivity(dir: &Path, r: &crate::sensitivity::SensResult) -> Resu
                     Cell::T(m.label.clone()),
                     Cell::N(format!("{:.3}", m.mu_star[0] * scale[0].0)),
                     Cell::N(format!("{:.3}", m.sigma[0] * scale[0].0)),
-                    Cell::N(format!("{:.1}", m.mu_star[1] * scale[1].0)),
-                    Cell::N(format!("{:.1}", m.sigma[1] * scale[1].0)),
+                    Cell::N(format!("{:.3}", m.mu_star[1] * scale[1].0)),
+                    Cell::N(format!("{:.3}", m.sigma[1] * scale[1].0)),
                 ]
             })
             .collect();
