@@ -614,4 +614,34 @@ mod tests {
         // |a|·0.2 = 6 (b) > 1 (a) > 0.2 (c)
         assert_eq!(r.ranking[0], vec![1, 0, 2]);
     }
+
+    /// A changed scenario file changes every run's key (stale runs are never reused); the
+    /// same bytes give the same keys.
+    #[test]
+    fn run_keys_follow_the_scenario_files_bytes() {
+        let dir = tempfile::tempdir().unwrap();
+        let f = dir.path().join("s.toml");
+        let spec = |text: &str| {
+            std::fs::write(&f, text).unwrap();
+            SensSpec {
+                name: "t".into(),
+                source: Source::File(f.clone()),
+                scenario: gw_scenario::quayside::scenario("13100").unwrap(),
+                record: 1.0,
+                params: vec![SensParam {
+                    key: "a".into(),
+                    label: "a".into(),
+                    range: [0.5, 1.5],
+                }],
+                trajectories: 1,
+                levels: 4,
+                seed: 1,
+            }
+        };
+        let keys = |s: &SensSpec| plan(s).0.into_iter().map(|p| p.key).collect::<Vec<_>>();
+        let a = keys(&spec("duration = 1"));
+        assert_eq!(a, keys(&spec("duration = 1")));
+        let b = keys(&spec("duration = 2"));
+        assert!(a.iter().zip(&b).all(|(x, y)| x != y));
+    }
 }
