@@ -522,6 +522,7 @@ fn loop_figure(s: &BodeStudy, k: usize) -> Figure {
 }
 
 /// Writes the frequency-response study into `dir`: `bode.csv`, `loops.csv`, `margins.csv`,
+/// `crossings.csv`,
 /// `bode.json`, `sweep.csv` (with a sweep), figures, `report.html`.
 pub fn write_bode(dir: &Path, s: &BodeStudy) -> Result<()> {
     let mut rows = Vec::new();
@@ -611,6 +612,29 @@ pub fn write_bode(dir: &Path, s: &BodeStudy) -> Result<()> {
                 "delay margin [s]",
             ],
             &mrows,
+        )
+        .as_bytes(),
+    )?;
+    let crows: Vec<Vec<String>> = s
+        .loops
+        .iter()
+        .flat_map(|l| {
+            l.margins.crossings.iter().map(move |(f, kind, v)| {
+                let (what, unit) = if kind == "gain" {
+                    ("gain crossover: phase margin", "deg")
+                } else {
+                    ("phase crossover: gain margin", "dB")
+                };
+                vec![l.name.clone(), what.into(), num(*f), num(*v), unit.into()]
+            })
+        })
+        .collect();
+    output::write(
+        dir,
+        "crossings.csv",
+        output::csv(
+            &["axis", "crossing", "frequency [Hz]", "margin there", "unit"],
+            &crows,
         )
         .as_bytes(),
     )?;
@@ -741,7 +765,7 @@ pub fn write_bode(dir: &Path, s: &BodeStudy) -> Result<()> {
         page.figure(&output::write_figure(dir, &loop_figure(s, k))?);
     }
     page.h2("files", "Files");
-    page.p("bode.csv (every motion, axis and frequency), loops.csv, margins.csv, bode.json, sweep.csv (with a sweep), bode_*.png/svg, loop_*.png/svg.");
+    page.p("bode.csv (every motion, axis and frequency), loops.csv, margins.csv, crossings.csv (every crossover with its margin), bode.json, sweep.csv (with a sweep), bode_*.png/svg, loop_*.png/svg.");
     output::write(dir, "report.html", page.finish().as_bytes())?;
     Ok(())
 }

@@ -74,6 +74,22 @@ fn modes_and_bode_reports_render() {
         .map(|l| l.split(',').next().unwrap())
         .collect();
     assert_eq!(axes, ["luffing", "telescoping", "slewing"]);
+    // each axis's margins are the smallest over its crossings (re-read from the tables)
+    let crossings = std::fs::read_to_string(out.join("crossings.csv")).unwrap();
+    for l in margins.lines().skip(1) {
+        let c: Vec<&str> = l.split(',').collect();
+        let min = |kind: &str| {
+            crossings
+                .lines()
+                .skip(1)
+                .map(|r| r.split(',').collect::<Vec<_>>())
+                .filter(|r| r[0] == c[0] && r[1].starts_with(kind))
+                .map(|r| r[3].parse::<f64>().unwrap())
+                .fold(f64::INFINITY, f64::min)
+        };
+        assert_eq!(min("gain crossover"), c[3].parse::<f64>().unwrap(), "{l}");
+        assert_eq!(min("phase crossover"), c[1].parse::<f64>().unwrap(), "{l}");
+    }
     renders(&out, "bode");
 }
 
