@@ -604,11 +604,17 @@ impl Doc {
         }
     }
 
-    /// Number of elements of the array at `key` (0 if absent); errors if not an array.
+    /// Number of elements of the array at `key` (0 if absent); errors if not an array. An
+    /// array of tables is not marked as read as a whole: each element's keys are marked as
+    /// they are read, so a misspelt key inside an element is still reported as unknown.
     pub fn len(&self, key: &str) -> Result<usize, FileError> {
-        self.mark(key);
         match self.find(key).map(|n| &n.val) {
-            Some(Val::Arr(a)) => Ok(a.len()),
+            Some(Val::Arr(a)) => {
+                if a.is_empty() || !a.iter().all(|x| matches!(x.val, Val::Tab(_))) {
+                    self.mark(key);
+                }
+                Ok(a.len())
+            }
             Some(_) => Err(self.err(key, "expected an array")),
             None => Ok(0),
         }

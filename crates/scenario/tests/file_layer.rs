@@ -253,6 +253,20 @@ fn unknown_scenario_key_is_refused() {
     assert_eq!((e.key.as_str(), e.line), ("outptu.plots", 6));
 }
 
+/// A misspelt key inside an element of an array of tables (`[[motion.sine]]`, `[[payload]]`)
+/// is refused like any other, naming the element; the same sections without it are accepted.
+#[test]
+fn unknown_key_inside_an_array_of_tables_is_refused() {
+    let sine = "[[motion.sine]]\ndof = \"roll\"\namplitude = { value = 1, unit = \"deg\" }\nperiod = { value = 8, unit = \"s\" }\n";
+    let payload = "[[payload]]\nmass = { value = 50, unit = \"kg\" }\n";
+    scenario_of(&format!("{SHORT}\n{sine}\n{payload}")).unwrap();
+    let e = file_err(scenario_of(&format!("{SHORT}\n{sine}phse = 1\n")).unwrap_err());
+    assert_eq!((e.key.as_str(), e.line), ("motion.sine[0].phse", 9), "{e}");
+    assert!(e.message.contains("unknown key"), "{e}");
+    let e = file_err(scenario_of(&format!("{SHORT}\n{sine}\n{payload}mas = 3\n")).unwrap_err());
+    assert_eq!((e.key.as_str(), e.line), ("payload[0].mas", 12), "{e}");
+}
+
 // ---------------------------------------------------------------------------------------------
 // Scenarios
 // ---------------------------------------------------------------------------------------------
