@@ -41,13 +41,18 @@ fn files(dir: &Path) -> Vec<(String, Vec<u8>)> {
 #[test]
 fn bad_study_files_name_file_line_and_key() {
     let tmp = tempfile::tempdir().unwrap();
-    let cases: [(&str, &str, &str); 6] = [
+    let cases: [(&str, &str, &str); 7] = [
         ("[study]\nquayside = \"13100\"\n", "study.kind", "modes"),
         ("[study]\nkind = \"modez\"\nquayside = \"13100\"\n", "study.kind", "unknown study kind"),
         ("[study]\nkind = \"modes\"\nquayside = \"13100\"\n[modes]\nbrakes = \"loose\"\n", "modes.brakes", "\"released\""),
         ("[study]\nkind = \"modes\"\nquayside = \"13100\"\nfoo = 1\n", "study.foo", ""),
         ("[study]\nkind = \"bode\"\nquayside = \"13100\"\n\n[bode.sweep]\nmotion = \"rol\"\namplitude = 0.01\nfrequencies = [0.1]\n", "bode.sweep.motion", "roll"),
         ("[study]\nkind = \"sensitivity\"\nquayside = \"13100\"\n[[sensitivity.parameters]]\nkey = \"mechanics.boom.mas\"\nrange = [0.9, 1.1]\n", "sensitivity.parameters[0].key", "not a key"),
+        (
+            "[study]\nkind = \"sensitivity\"\nquayside = \"13100\"\n[[sensitivity.parameters]]\nkey = \"mechanics.boom.mass\"\nrange = [0.9, 1.1]\nlable = \"boom\"\n",
+            "sensitivity.parameters[0].lable",
+            "unknown",
+        ),
     ];
     for (i, (text, key, what)) in cases.iter().enumerate() {
         let f = tmp.path().join(format!("bad{i}.toml"));
