@@ -11,6 +11,7 @@
 //! Exit codes: 0 success, 1 the simulation failed (numerical trouble, reported with time and
 //! signal), 2 bad input (file, key or line named) or output error.
 
+mod campaign;
 mod run;
 
 use clap::{Parser, Subcommand, ValueEnum};
@@ -113,6 +114,8 @@ enum Cmd {
     Tests,
     /// Print the built-in gangway parameter file (a starting point for your own).
     Params,
+    /// Run a campaign over a scatter diagram or a metocean series (docs/campaigns.md).
+    Campaign(campaign::Args),
 }
 
 #[derive(Subcommand)]
@@ -190,6 +193,7 @@ fn main() -> ExitCode {
             run::say(gw_scenario::BUILTIN_PARAMS.trim_end_matches('\n'));
             Ok(())
         }
+        Cmd::Campaign(args) => campaign::main(args),
     };
     match res {
         Ok(()) => ExitCode::SUCCESS,

@@ -55,8 +55,8 @@ pub(crate) fn cell(v: &Value) -> String {
     }
 }
 
-/// The page style, shared with the comparison page.
-pub(crate) const STYLE: &str = "body{font-family:sans-serif;margin:0 auto;max-width:1440px;padding:0 16px 40px;color:#222}\
+/// The page style (CSS) of every report page: run reports, comparisons and campaign reports.
+pub const STYLE: &str = "body{font-family:sans-serif;margin:0 auto;max-width:1440px;padding:0 16px 40px;color:#222}\
 h1{font-size:1.6em}h2{border-bottom:1px solid #ccc;padding-bottom:4px;margin-top:1.8em}\
 table{border-collapse:collapse;font-size:14px;margin:6px 0}td,th{border:1px solid #ddd;padding:3px 8px;text-align:left;vertical-align:top}\
 th{background:#f3f3f3}td.n{text-align:right;font-variant-numeric:tabular-nums}\
@@ -66,8 +66,9 @@ canvas{border:1px solid #ccc;background:#fff}#js-errors{color:#c8141e;white-spac
 details{margin:6px 0}pre{background:#f7f7f7;padding:8px;overflow:auto;max-height:480px;font-size:12px}";
 
 /// Inline script that records JavaScript errors into the page (visible, and testable with a
-/// headless browser's `--dump-dom`).
-pub(crate) const ERROR_CATCHER: &str =
+/// headless browser's `--dump-dom`: the root element gets `data-js-error`); every report page
+/// carries it in its head, with an element `<div id="js-errors">` in the body.
+pub const ERROR_CATCHER: &str =
     "<script>window.onerror=function(m,s,l,c){var d=document.getElementById('js-errors');\
 var t='JavaScript error: '+m+' (line '+l+':'+c+')\\n';if(d){d.textContent+=t;}\
 document.documentElement.setAttribute('data-js-error',String(m));return false;};</script>";

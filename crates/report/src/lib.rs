@@ -56,6 +56,13 @@ pub const MAX_POINTS_PER_TRACE: usize = 4000;
 /// Name of the x-axis channel (time, s).
 pub const TIME_CHANNEL: &str = "time";
 
+/// Registers the embedded DejaVu Sans font with plotters under the family name `sans-serif`
+/// (once per process), for callers that draw their own figures with plotters in the report
+/// style (campaign reports); no system font is looked up.
+pub fn register_font() {
+    plot::register_font();
+}
+
 /// One line in a panel: a channel of the table, optionally scaled and relabelled.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Trace {

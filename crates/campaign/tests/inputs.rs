@@ -1,0 +1,212 @@
+//! Bad campaign input is refused before any run starts, with the file, the line and the key
+//! (or column) and what was expected.
+
+mod common;
+
+use common::{campaign, TINY_SCATTER};
+
+fn base_campaign(sea: &str, criteria: &str) -> String {
+    format!(
+        "[campaign]\nname = \"t\"\n\n{sea}\n[operation]\nduration = {{ value = 30, unit = \"s\" }}\nseeds = 2\n[operation.heading]\nstrategy = \"relative\"\nrelative = {{ value = 150, unit = \"deg\" }}\n\n[criteria]\n{criteria}\n[answers]\nhs_threshold = {{ value = 2.5, unit = \"m\" }}\n"
+    )
+}
+
+const SCATTER_SEA: &str = "[sea]\nkind = \"scatter\"\nfile = \"d.csv\"\n";
+const SERIES_SEA: &str = "[sea]\nkind = \"series\"\nfile = \"s.csv\"\ninterval = { value = 1, unit = \"h\" }\n";
+const OK_CRIT: &str = "tip_error_max = { value = 0.3, unit = \"m\" }\n";
+
+/// The error text of loading `files`.
+fn refusal(files: &[(&str, &str)]) -> String {
+    let (_d, c) = campaign(files);
+    match c {
+        Ok(_) => panic!("accepted: {}", files[0].1),
+        Err(e) => e.to_string(),
+    }
+}
+
+fn assert_names(msg: &str, file: &str, line: usize, key: &str) {
+    assert!(msg.contains(&format!("{file}:{line}: {key}: ")), "expected {file}:{line}: {key}: in\n{msg}");
+}
+
+#[test]
+fn a_good_campaign_loads() {
+    let (_d, c) = campaign(&[("c.toml", &base_campaign(SCATTER_SEA, OK_CRIT)), ("d.csv", TINY_SCATTER)]);
+    let c = c.unwrap();
+    assert_eq!(c.cells.len(), 3);
+    assert_eq!(c.n_runs(), 6);
+    let w: f64 = c.conditions.iter().map(|k| k.weight).sum();
+    assert!((w - 1.0).abs() < 1e-15);
+}
+
+#[test]
+fn unknown_criterion_is_refused_with_its_line() {
+    let msg = refusal(&[
+        ("c.toml", &base_campaign(SCATTER_SEA, "tip_error_max = 0.3\ntip_wobble = { value = 1, unit = \"m\" }\n")),
+        ("d.csv", TINY_SCATTER),
+    ]);
+    // [criteria] is on line 15, tip_error_max 16, tip_wobble 17
+    assert_names(&msg, "c.toml", 17, "criteria.tip_wobble");
+    assert!(msg.contains("unknown criterion") && msg.contains("tip_acceleration"), "{msg}");
+}
+
+#[test]
+fn a_limit_in_the_wrong_unit_is_refused() {
+    let msg = refusal(&[
+        ("c.toml", &base_campaign(SCATTER_SEA, "power_peak_total = { value = 300, unit = \"bar\" }\n")),
+        ("d.csv", TINY_SCATTER),
+    ]);
+    assert_names(&msg, "c.toml", 16, "criteria.power_peak_total");
+    assert!(msg.contains("kW"), "{msg}");
+}
+
+#[test]
+fn empty_diagram_is_refused() {
+    let msg = refusal(&[
+        ("c.toml", &base_campaign(SCATTER_SEA, OK_CRIT)),
+        ("d.csv", "# nothing\nhs [m],tp [s],occurrences\n1,7,0\n"),
+    ]);
+    assert!(msg.contains("d.csv:2: occurrences: ") && msg.contains("empty"), "{msg}");
+    let msg = refusal(&[("c.toml", &base_campaign(SCATTER_SEA, OK_CRIT)), ("d.csv", "# nothing at all\n")]);
+    assert!(msg.contains("d.csv") && msg.contains("empty"), "{msg}");
+}
+
+#[test]
+fn probabilities_not_summing_to_one_are_refused() {
+    let msg = refusal(&[
+        ("c.toml", &base_campaign(SCATTER_SEA, OK_CRIT)),
+        ("d.csv", "hs [m],tp [s],probability\n1,7,0.5\n2,8,0.3\n3,9,0.1\n"),
+    ]);
+    assert_names(&msg, "d.csv", 1, "probability");
+    assert!(msg.contains("sum to 0.9"), "{msg}");
+}
+
+#[test]
+fn scatter_value_errors_name_line_and_column() {
+    let msg = refusal(&[
+        ("c.toml", &base_campaign(SCATTER_SEA, OK_CRIT)),
+        ("d.csv", "hs [m],tp [s],occurrences\n1,7,5\n2,eight,3\n"),
+    ]);
+    assert_names(&msg, "d.csv", 3, "tp");
+    let msg = refusal(&[
+        ("c.toml", &base_campaign(SCATTER_SEA, OK_CRIT)),
+        ("d.csv", "hs [m],tp [s],occurrences\n1,7,5\n2,8,3\n1,7,1\n"),
+    ]);
+    assert_names(&msg, "d.csv", 4, "hs");
+    assert!(msg.contains("twice") && msg.contains("line 2"), "{msg}");
+    let msg = refusal(&[
+        ("c.toml", &base_campaign(SCATTER_SEA, OK_CRIT)),
+        ("d.csv", "hs [ft],tp [s],occurrences\n1,7,5\n"),
+    ]);
+    assert_names(&msg, "d.csv", 1, "hs");
+}
+
+const SERIES_OK: &str = "time,hs [m],tp [s]\n1995-01-01T00:00Z,1.2,7\n1995-01-01T01:00Z,1.3,7\n1995-01-01T02:00Z,1.4,7\n";
+
+#[test]
+fn a_good_series_loads_and_bins() {
+    let (_d, c) = campaign(&[("c.toml", &base_campaign(SERIES_SEA, OK_CRIT)), ("s.csv", SERIES_OK)]);
+    let c = c.unwrap();
+    assert_eq!(c.conditions.len(), 3);
+    // Hs 1.2, 1.3, 1.4 m all in [1.0, 1.5) and Tp 7 s in [7, 8): one cell at its class centre
+    assert_eq!(c.cells.len(), 1);
+    assert_eq!((c.cells[0].hs, c.cells[0].tp), (1.25, 7.5));
+    assert_eq!(c.sea.interval, Some(3600.0));
+}
+
+#[test]
+fn series_with_a_gap_is_refused() {
+    let msg = refusal(&[
+        ("c.toml", &base_campaign(SERIES_SEA, OK_CRIT)),
+        ("s.csv", "time,hs [m],tp [s]\n1995-01-01T00:00Z,1.2,7\n1995-01-01T01:00Z,1.3,7\n1995-01-01T04:00Z,1.4,7\n"),
+    ]);
+    assert_names(&msg, "s.csv", 4, "time");
+    assert!(msg.contains("gap of 3 h after line 3"), "{msg}");
+}
+
+#[test]
+fn series_with_a_duplicate_or_backward_time_is_refused() {
+    let msg = refusal(&[
+        ("c.toml", &base_campaign(SERIES_SEA, OK_CRIT)),
+        ("s.csv", "time,hs [m],tp [s]\n1995-01-01T00:00Z,1.2,7\n1995-01-01T01:00Z,1.3,7\n1995-01-01T01:00Z,1.4,7\n"),
+    ]);
+    assert_names(&msg, "s.csv", 4, "time");
+    assert!(msg.contains("duplicate time") && msg.contains("line 3"), "{msg}");
+    let msg = refusal(&[
+        ("c.toml", &base_campaign(SERIES_SEA, OK_CRIT)),
+        ("s.csv", "time,hs [m],tp [s]\n1995-01-01T01:00Z,1.2,7\n1995-01-01T00:00Z,1.3,7\n"),
+    ]);
+    assert_names(&msg, "s.csv", 3, "time");
+    assert!(msg.contains("goes back"), "{msg}");
+}
+
+#[test]
+fn series_value_and_column_errors() {
+    let msg = refusal(&[
+        ("c.toml", &base_campaign(SERIES_SEA, OK_CRIT)),
+        ("s.csv", "time,hs [m],tp [s]\n1995-01-01T00:00Z,1.2,7\n1995-01-01T01:00Z,,7\n"),
+    ]);
+    assert_names(&msg, "s.csv", 3, "hs");
+    let msg = refusal(&[
+        ("c.toml", &base_campaign(SERIES_SEA, OK_CRIT)),
+        ("s.csv", "time,height [m],tp [s]\n1995-01-01T00:00Z,1.2,7\n"),
+    ]);
+    assert_names(&msg, "s.csv", 1, "hs");
+    assert!(msg.contains("missing column"), "{msg}");
+    let msg = refusal(&[
+        ("c.toml", &base_campaign(SERIES_SEA, OK_CRIT)),
+        ("s.csv", "time,hs [m],tp [s]\n1995-01-01T00:00Z,1.2,7\n1995-13-01T01:00Z,1.3,7\n"),
+    ]);
+    assert_names(&msg, "s.csv", 3, "time");
+}
+
+#[test]
+fn campaign_key_errors() {
+    // an unknown key anywhere
+    let text = base_campaign(SCATTER_SEA, OK_CRIT).replace("seeds = 2", "seeds = 2\nsede = 3");
+    let msg = refusal(&[("c.toml", &text), ("d.csv", TINY_SCATTER)]);
+    assert_names(&msg, "c.toml", 11, "operation.sede");
+    // a heading strategy that does not exist
+    let text = base_campaign(SCATTER_SEA, OK_CRIT).replace("strategy = \"relative\"", "strategy = \"lucky\"");
+    let msg = refusal(&[("c.toml", &text), ("d.csv", TINY_SCATTER)]);
+    assert_names(&msg, "c.toml", 12, "operation.heading.strategy");
+    // no criteria
+    let msg = refusal(&[("c.toml", &base_campaign(SCATTER_SEA, "")), ("d.csv", TINY_SCATTER)]);
+    assert!(msg.contains("criteria") && msg.contains("at least one criterion"), "{msg}");
+    // a fixed vessel heading without directions
+    let text = base_campaign(SCATTER_SEA, OK_CRIT)
+        .replace("strategy = \"relative\"\nrelative = { value = 150, unit = \"deg\" }", "strategy = \"fixed\"\nvessel = { value = 270, unit = \"deg\" }");
+    let msg = refusal(&[("c.toml", &text), ("d.csv", TINY_SCATTER)]);
+    assert!(msg.contains("operation.heading.strategy") && msg.contains("direction"), "{msg}");
+    // runs too short for the evaluation window (lock at 10 s + 10 s)
+    let text = base_campaign(SCATTER_SEA, OK_CRIT).replace("value = 30, unit = \"s\"", "value = 15, unit = \"s\"");
+    let msg = refusal(&[("c.toml", &text), ("d.csv", TINY_SCATTER)]);
+    assert_names(&msg, "c.toml", 9, "operation.duration");
+}
+
+#[test]
+fn a_base_scenario_with_its_own_sea_is_refused_in_its_file() {
+    let text = base_campaign(SCATTER_SEA, OK_CRIT).replace("[operation]\n", "[operation]\nscenario = \"b.toml\"\n");
+    let base = "[scenario]\nname = \"b\"\nmode = \"offshore\"\nduration = 60\n\n[sea_state]\nhs = 2\ntp = 8\nheading = 3.14\n";
+    let msg = refusal(&[("c.toml", &text), ("d.csv", TINY_SCATTER), ("b.toml", base)]);
+    assert!(msg.contains("b.toml:6: sea_state: "), "{msg}");
+    // and a base scenario with a typo is refused in its file, at its line
+    let base = "[scenario]\nname = \"b\"\nmode = \"offshore\"\nduration = 60\n[start]\nslew_angel = 1\n";
+    let msg = refusal(&[("c.toml", &text), ("d.csv", TINY_SCATTER), ("b.toml", base)]);
+    assert!(msg.contains("b.toml:6: start.slew_angel: "), "{msg}");
+}
+
+#[test]
+fn builtin_north_atlantic_diagram() {
+    let sea = "[sea]\nkind = \"scatter\"\nfile = \"builtin:north_atlantic\"\nhs_max = { value = 4.5, unit = \"m\" }\n";
+    let (_d, c) = campaign(&[("c.toml", &base_campaign(sea, OK_CRIT))]);
+    let c = c.unwrap();
+    assert!(c.sea.tz_classes);
+    // 197 non-empty classes; Hs 0.5 … 4.5 m have 10 + 12 + 13 + 14 + 13 = 62
+    assert_eq!(c.cells.len(), 197);
+    assert_eq!(c.cells.iter().filter(|x| x.simulated).count(), 62);
+    // every Tz class got a Tp above it (Tp/Tz of JONSWAP between 1.24 and 1.41)
+    for cell in &c.cells {
+        let r = cell.tp / cell.tz.unwrap();
+        assert!((1.2..1.42).contains(&r), "cell {} ratio {r}", cell.id);
+    }
+}
