@@ -11,6 +11,7 @@
 //! * Heading per cell: the one candidate for fixed and relative strategies; for `best` the
 //!   candidate with the largest p(c, h), ties broken by the smaller mean (over the seeds) of
 //!   the run's largest utilisation, then by the order of the candidates.
+//! * Sums start at +0 (an empty sum is 0, not −0).
 //! * Seed replicate s = 0 … n − 1: every cell takes the verdict of its seed s at its
 //!   heading; a condition (scatter class, series record) takes its cell's. Operability of
 //!   replicate s: O_s = Σ wᵢ·passᵢ,ₛ over the conditions (weights: probabilities, or 1/N per
@@ -209,7 +210,8 @@ pub struct Assembled {
 /// Direction sector labels for 4, 8 and 16 sectors; degrees otherwise.
 pub fn sector_label(k: usize, n: usize) -> String {
     const L16: [&str; 16] = [
-        "N", "NNE", "NE", "ENE", "E", "ESE", "SE", "SSE", "S", "SSW", "SW", "WSW", "W", "WNW", "NW", "NNW",
+        "N", "NNE", "NE", "ENE", "E", "ESE", "SE", "SSE", "S", "SSW", "SW", "WSW", "W", "WNW",
+        "NW", "NNW",
     ];
     match n {
         4 | 8 | 16 => L16[k * 16 / n].to_string(),
@@ -218,7 +220,7 @@ pub fn sector_label(k: usize, n: usize) -> String {
 }
 
 fn mean(v: &[f64]) -> f64 {
-    v.iter().sum::<f64>() / v.len().max(1) as f64
+    v.iter().fold(0.0, |a, b| a + b) / v.len().max(1) as f64
 }
 
 /// Evaluates `rows` (one per run of [`expand`]`(c)`, any order) and answers the campaign.
@@ -264,7 +266,9 @@ pub fn assemble(c: &Campaign, rows: &[RunRow]) -> Result<Assembled, CampaignErro
     }
     let mut configurations = Vec::new();
     for (ci, conf) in op.configurations.iter().enumerate() {
-        configurations.push(answer_config(c, ci, &conf.name, &cands, n_seed, &runs, &verdicts));
+        configurations.push(answer_config(
+            c, ci, &conf.name, &cands, n_seed, &runs, &verdicts,
+        ));
     }
     let answers = Answers {
         campaign: c.name.clone(),
@@ -363,24 +367,34 @@ fn answer_config(
     let conds = &c.conditions;
     // replicate verdicts per condition
     let op_rep: Vec<Vec<bool>> = (0..n_seed)
-        .map(|s| conds.iter().map(|k| pass_cell(k.cell, chosen[k.cell], s)).collect())
+        .map(|s| {
+            conds
+                .iter()
+                .map(|k| pass_cell(k.cell, chosen[k.cell], s))
+                .collect()
+        })
         .collect();
     let hs_ok: Vec<bool> = conds.iter().map(|k| k.hs <= thr).collect();
-    let group = |member: &dyn Fn(usize) -> bool, op: &dyn Fn(usize, usize) -> bool| -> (f64, Vec<f64>, f64) {
-        let w: f64 = (0..conds.len()).filter(|&i| member(i)).map(|i| conds[i].weight).sum();
+    let group = |member: &dyn Fn(usize) -> bool,
+                 op: &dyn Fn(usize, usize) -> bool|
+     -> (f64, Vec<f64>, f64) {
+        let w: f64 = (0..conds.len())
+            .filter(|&i| member(i))
+            .map(|i| conds[i].weight)
+            .fold(0.0, |a, b| a + b);
         let reps = (0..n_seed)
             .map(|s| {
                 (0..conds.len())
                     .filter(|&i| member(i) && op(s, i))
                     .map(|i| conds[i].weight)
-                    .sum::<f64>()
+                    .fold(0.0, |a, b| a + b)
                     / w
             })
             .collect();
         let hs = (0..conds.len())
             .filter(|&i| member(i) && hs_ok[i])
             .map(|i| conds[i].weight)
-            .sum::<f64>()
+            .fold(0.0, |a, b| a + b)
             / w;
         (w, reps, hs)
     };
@@ -523,7 +537,9 @@ fn answer_config(
 /// with the campaign's Hs and Tp classes.
 fn grid(c: &Campaign, cells: &[CellAnswer], op_rep: &[Vec<bool>]) -> Vec<GridCell> {
     let n_seed = op_rep.len() as f64;
-    let mut map: BTreeMap<(i64, i64), (f64, f64, f64, f64, BTreeMap<String, f64>)> = BTreeMap::new();
+    // (Hs, period) class → (Hs, period, weight, weighted operability, weight per limiting)
+    type Class = (f64, f64, f64, f64, BTreeMap<String, f64>);
+    let mut map: BTreeMap<(i64, i64), Class> = BTreeMap::new();
     for (i, k) in c.conditions.iter().enumerate() {
         let period = k.tz.or(k.tp).unwrap_or(f64::NAN);
         let (hc, pc) = if c.sea.kind == SeaKind::Scatter {
@@ -535,7 +551,9 @@ fn grid(c: &Campaign, cells: &[CellAnswer], op_rep: &[Vec<bool>]) -> Vec<GridCel
             )
         };
         let key = ((hc * 1e6).round() as i64, (pc * 1e6).round() as i64);
-        let e = map.entry(key).or_insert((hc, pc, 0.0, 0.0, BTreeMap::new()));
+        let e = map
+            .entry(key)
+            .or_insert((hc, pc, 0.0, 0.0, BTreeMap::new()));
         let op = op_rep.iter().filter(|r| r[i]).count() as f64 / n_seed;
         e.2 += k.weight;
         e.3 += k.weight * op;
@@ -583,12 +601,12 @@ pub fn persistence(op: &[bool], n: usize, member: &dyn Fn(usize) -> bool) -> (us
         run[i] = if op[i] { run[i + 1] + 1 } else { 0 };
     }
     let (mut good, mut all) = (0, 0);
-    for i in 0..op.len() {
+    for (i, &r) in run.iter().enumerate().take(op.len()) {
         if i + n > op.len() || !member(i) {
             continue;
         }
         all += 1;
-        if run[i] >= n {
+        if r >= n {
             good += 1;
         }
     }
@@ -610,7 +628,15 @@ fn windows(c: &Campaign, op_rep: &[Vec<bool>], hs_ok: &[bool]) -> Windows {
     let hours = c.answers.window_hours.clone();
     let overall = hours
         .iter()
-        .map(|&h| Estimate::of(&op_rep.iter().map(|o| p(o, h, &|_| true)).collect::<Vec<_>>(), true))
+        .map(|&h| {
+            Estimate::of(
+                &op_rep
+                    .iter()
+                    .map(|o| p(o, h, &|_| true))
+                    .collect::<Vec<_>>(),
+                true,
+            )
+        })
         .collect();
     let overall_hs = hours.iter().map(|&h| p(hs_ok, h, &|_| true)).collect();
     let mut per_month = Vec::new();
@@ -621,7 +647,12 @@ fn windows(c: &Campaign, op_rep: &[Vec<bool>], hs_ok: &[bool]) -> Windows {
         let member = |i: usize| conds[i].month == Some(m);
         let est = hours
             .iter()
-            .map(|&h| Estimate::of(&op_rep.iter().map(|o| p(o, h, &member)).collect::<Vec<_>>(), true))
+            .map(|&h| {
+                Estimate::of(
+                    &op_rep.iter().map(|o| p(o, h, &member)).collect::<Vec<_>>(),
+                    true,
+                )
+            })
             .collect();
         let hs = hours.iter().map(|&h| p(hs_ok, h, &member)).collect();
         per_month.push((m, est, hs));
@@ -655,10 +686,16 @@ fn windows(c: &Campaign, op_rep: &[Vec<bool>], hs_ok: &[bool]) -> Windows {
         edges_h: WINDOW_EDGES_H.to_vec(),
         histogram,
         histogram_hs: hist(hs_ok),
-        mean_length_h: Estimate::of(&op_rep.iter().map(|o| mean_len(o)).collect::<Vec<_>>(), false),
+        mean_length_h: Estimate::of(
+            &op_rep.iter().map(|o| mean_len(o)).collect::<Vec<_>>(),
+            false,
+        ),
         mean_length_hs_h: mean_len(hs_ok),
         count: Estimate::of(
-            &op_rep.iter().map(|o| window_lengths(o).len() as f64).collect::<Vec<_>>(),
+            &op_rep
+                .iter()
+                .map(|o| window_lengths(o).len() as f64)
+                .collect::<Vec<_>>(),
             false,
         ),
         count_hs: window_lengths(hs_ok).len() as f64,
@@ -670,7 +707,12 @@ fn opt(v: Option<f64>) -> Value {
 }
 
 /// The results table: the run's inputs, its verdict, then every metric (sorted by name).
-fn results_table(c: &Campaign, specs: &[RunSpec], rows: &[&RunRow], verdicts: &[Verdict]) -> ResultsTable {
+fn results_table(
+    c: &Campaign,
+    specs: &[RunSpec],
+    rows: &[&RunRow],
+    verdicts: &[Verdict],
+) -> ResultsTable {
     let mut cols: Vec<(String, Kind)> = [
         ("run_id", Kind::Int),
         ("cell_id", Kind::Int),
@@ -699,7 +741,7 @@ fn results_table(c: &Campaign, specs: &[RunSpec], rows: &[&RunRow], verdicts: &[
         ("luff_deg", Kind::Float),
         ("stroke_m", Kind::Float),
         ("mode", Kind::Text),
-        ("duration_s", Kind::Float),
+        ("run_duration_s", Kind::Float),
         ("evaluate_from_s", Kind::Float),
         ("seed", Kind::Int),
         ("operable", Kind::Int),
@@ -718,11 +760,21 @@ fn results_table(c: &Campaign, specs: &[RunSpec], rows: &[&RunRow], verdicts: &[
         num_keys.extend(r.values.keys().cloned());
         text_keys.extend(r.text.keys().cloned());
     }
+    // metric names are unique among themselves; one equal to an input column's name is
+    // prefixed `summary.`
+    let fixed: std::collections::BTreeSet<String> = cols.iter().map(|c| c.0.clone()).collect();
+    let name = |k: &String| {
+        if fixed.contains(k) {
+            format!("summary.{k}")
+        } else {
+            k.clone()
+        }
+    };
     for k in &num_keys {
-        cols.push((k.clone(), Kind::Float));
+        cols.push((name(k), Kind::Float));
     }
     for k in &text_keys {
-        cols.push((k.clone(), Kind::Text));
+        cols.push((name(k), Kind::Text));
     }
     let mut out = Vec::with_capacity(specs.len());
     for ((s, r), v) in specs.iter().zip(rows).zip(verdicts) {

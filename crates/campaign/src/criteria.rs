@@ -136,7 +136,11 @@ impl Criterion {
             return (false, f64::INFINITY);
         };
         if self.at_least {
-            let u = if v > 0.0 { self.limit / v } else { f64::INFINITY };
+            let u = if v > 0.0 {
+                self.limit / v
+            } else {
+                f64::INFINITY
+            };
             (v >= self.limit, u)
         } else {
             let u = if self.limit > 0.0 {
@@ -196,8 +200,11 @@ pub fn parse(d: &Doc) -> Result<Vec<Criterion>, FileError> {
                 }
             }
         } * factor;
-        if !(limit >= 0.0) {
-            return Err(d.err(&key, format!("the limit must not be negative, got {limit} {unit}")));
+        if limit.is_nan() || limit < 0.0 {
+            return Err(d.err(
+                &key,
+                format!("the limit must not be negative, got {limit} {unit}"),
+            ));
         }
         out.push(Criterion {
             key: k.clone(),
@@ -228,15 +235,28 @@ fn power(d: &Doc, key: &str) -> Result<f64, FileError> {
                     (o, _) => return Err(d.err(key, format!("unexpected field `{o}` (a power is {{ value = <number>, unit = \"kW\" }})"))),
                 }
             }
-            (v.ok_or_else(|| d.err(key, "missing `value` (a number)"))?, unit)
+            (
+                v.ok_or_else(|| d.err(key, "missing `value` (a number)"))?,
+                unit,
+            )
         }
-        _ => return Err(d.err(key, "expected a power: a number in W or { value, unit = \"kW\" }")),
+        _ => {
+            return Err(d.err(
+                key,
+                "expected a power: a number in W or { value, unit = \"kW\" }",
+            ))
+        }
     };
     let f = match unit.as_str() {
         "W" => 1.0,
         "kW" => 1e3,
         "MW" => 1e6,
-        o => return Err(d.err(key, format!("unit `{o}` is not a unit of power; use one of: W, kW, MW"))),
+        o => {
+            return Err(d.err(
+                key,
+                format!("unit `{o}` is not a unit of power; use one of: W, kW, MW"),
+            ))
+        }
     };
     if !v.is_finite() {
         return Err(d.err(key, "must be a finite number"));

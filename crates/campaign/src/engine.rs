@@ -63,7 +63,9 @@ pub struct Plan {
 impl Plan {
     /// Simulated time still to run [s].
     pub fn todo_seconds(&self) -> f64 {
-        self.todo.iter().fold(0.0, |a, &i| a + self.specs[i].duration_s)
+        self.todo
+            .iter()
+            .fold(0.0, |a, &i| a + self.specs[i].duration_s)
     }
 
     /// Runs with a stored row.
@@ -181,7 +183,12 @@ pub fn execute(
         return Err(e);
     }
     let mut by_key: std::collections::BTreeMap<String, RunRow> = Default::default();
-    for s in plan.stored.iter().flatten().chain(new_rows.iter().flatten()) {
+    for s in plan
+        .stored
+        .iter()
+        .flatten()
+        .chain(new_rows.iter().flatten())
+    {
         by_key.insert(s.row.key.clone(), s.row.clone());
     }
     let rows: Vec<RunRow> = plan
@@ -229,11 +236,15 @@ pub const CALIBRATION_SECONDS: f64 = 20.0;
 pub fn estimate(plan: &Plan, jobs: usize) -> Estimate {
     let todo_seconds = plan.todo_seconds();
     let (rtf, basis) = match plan.stored_realtime_factor() {
-        Some(r) => (r, format!("real-time factor of the {} stored runs", plan.done())),
+        Some(r) => (
+            r,
+            format!("real-time factor of the {} stored runs", plan.done()),
+        ),
         None => match plan.todo.first() {
             None => (f64::NAN, "nothing to do".to_string()),
             Some(&i) => {
-                let spec = plan.specs[i].with_duration(CALIBRATION_SECONDS.min(plan.specs[i].duration_s));
+                let spec =
+                    plan.specs[i].with_duration(CALIBRATION_SECONDS.min(plan.specs[i].duration_s));
                 let t0 = Instant::now();
                 let ok = run_one(&spec).map(|r| r.ok).unwrap_or(false);
                 let w = t0.elapsed().as_secs_f64().max(1e-6);
@@ -255,7 +266,11 @@ pub fn estimate(plan: &Plan, jobs: usize) -> Estimate {
         todo: plan.todo.len(),
         todo_seconds,
         realtime_factor: rtf,
-        wall_seconds: if plan.todo.is_empty() { 0.0 } else { todo_seconds / rtf / workers },
+        wall_seconds: if plan.todo.is_empty() {
+            0.0
+        } else {
+            todo_seconds / rtf / workers
+        },
         basis,
     }
 }
@@ -263,7 +278,11 @@ pub fn estimate(plan: &Plan, jobs: usize) -> Estimate {
 /// Writes the outputs of an assembled campaign into `out`: `results.csv`, `results.parquet`,
 /// `answers.json`, `go_no_go.csv` (series), `report.html` and `figures/*.png|svg`. Returns
 /// the files written.
-pub fn write_outputs(c: &Campaign, out: &Path, a: &Assembled) -> Result<Vec<PathBuf>, CampaignError> {
+pub fn write_outputs(
+    c: &Campaign,
+    out: &Path,
+    a: &Assembled,
+) -> Result<Vec<PathBuf>, CampaignError> {
     std::fs::create_dir_all(out)
         .map_err(|e| CampaignError::Output(format!("cannot create {}: {e}", out.display())))?;
     let werr = |e: gw_record::RecordError| CampaignError::Output(e.to_string());
@@ -306,7 +325,12 @@ pub fn write_outputs(c: &Campaign, out: &Path, a: &Assembled) -> Result<Vec<Path
                 gw_record::format_value(g.heading_deg, &mut line);
                 line.push(',');
                 gw_record::format_value(g.p_go, &mut line);
-                line.push_str(&format!(",{},{},{}\n", u8::from(g.go), g.limiting, u8::from(g.hs_go)));
+                line.push_str(&format!(
+                    ",{},{},{}\n",
+                    u8::from(g.go),
+                    g.limiting,
+                    u8::from(g.hs_go)
+                ));
                 s.push_str(&line);
             }
         }

@@ -98,7 +98,9 @@ pub fn tp_from_tz(family: Family, hs: f64, tz: f64, gamma: Option<f64>) -> Optio
         return None;
     }
     match (family, gamma) {
-        (Family::Jonswap, Some(_)) | (Family::PiersonMoskowitz, _) => Some(tz / ratio(family, gamma)),
+        (Family::Jonswap, Some(_)) | (Family::PiersonMoskowitz, _) => {
+            Some(tz / ratio(family, gamma))
+        }
         (Family::Jonswap, None) => {
             let s = hs.sqrt();
             let tp5 = tz / ratio(family, Some(5.0));
@@ -136,7 +138,11 @@ mod tests {
         for (hs, tz) in [(1.5, 5.5), (0.5, 3.5), (4.0, 6.5), (6.0, 8.5), (2.5, 12.5)] {
             let tp = tp_from_tz(Family::Jonswap, hs, tz, None).unwrap();
             let s = Family::Jonswap.spectrum(hs, tp, None);
-            assert!((s.tz() - tz).abs() < 1e-9 * tz, "Hs {hs} Tz {tz}: {}", s.tz());
+            assert!(
+                (s.tz() - tz).abs() < 1e-9 * tz,
+                "Hs {hs} Tz {tz}: {}",
+                s.tz()
+            );
             let g = gw_sea::spectrum::dnv_jonswap_gamma(hs, tp);
             assert!(
                 (tz / tp - dnv_ratio(g)).abs() < 0.006,

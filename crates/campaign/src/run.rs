@@ -300,7 +300,10 @@ pub fn run_one(spec: &RunSpec) -> Result<RunRow, RunError> {
                 w.insert(format!("window.{k}"), v);
             };
             put("from_s", Some(spec.evaluate_from_s));
-            put("duration_s", Some(model.opt.duration - spec.evaluate_from_s));
+            put(
+                "duration_s",
+                Some(model.opt.duration - spec.evaluate_from_s),
+            );
             let t = &win.tracks;
             put("tip_error_max_m", (t[0].n > 0).then_some(t[0].max));
             put("tip_error_mpm_m", t[0].mpm());
@@ -311,7 +314,10 @@ pub fn run_one(spec: &RunSpec) -> Result<RunRow, RunError> {
             let mut util: Option<f64> = None;
             for (k, ax) in ["x", "y", "z"].iter().enumerate() {
                 put(&format!("tip_error_walkway_{ax}_max_m"), max_abs(&t[1 + k]));
-                put(&format!("tip_error_walkway_{ax}_mpm_m"), excursion_mpm(&t[1 + k]));
+                put(
+                    &format!("tip_error_walkway_{ax}_mpm_m"),
+                    excursion_mpm(&t[1 + k]),
+                );
                 let a = max_abs(&t[4 + k]);
                 put(&format!("tip_acceleration_walkway_{ax}_max_m_per_s2"), a);
                 if let Some(a) = a {
@@ -342,8 +348,14 @@ pub fn run_one(spec: &RunSpec) -> Result<RunRow, RunError> {
                 "saturated_time_s",
                 Some(win.saturated.iter().copied().fold(0.0, f64::max)),
             );
-            put("supply_pressure_min_bar", win.supply_min.is_finite().then(|| win.supply_min / 1e5));
-            put("accumulator_volume_min_l", win.acc_min.is_finite().then(|| win.acc_min * 1e3));
+            put(
+                "supply_pressure_min_bar",
+                win.supply_min.is_finite().then_some(win.supply_min / 1e5),
+            );
+            put(
+                "accumulator_volume_min_l",
+                win.acc_min.is_finite().then_some(win.acc_min * 1e3),
+            );
             for (k, n) in ["total", "pump", "accumulator", "telescoping", "slewing"]
                 .iter()
                 .enumerate()

@@ -212,7 +212,9 @@ fn conf_deg(c: &Configuration) -> (f64, f64, f64) {
 fn run_sea(c: &Campaign, cell: &Cell, h: f64) -> RunSea {
     let (beta, dir, vessel) = match &c.operation.heading {
         Heading::Fixed(psi) => {
-            let theta = cell.direction.expect("fixed headings need directions (checked on load)");
+            let theta = cell
+                .direction
+                .expect("fixed headings need directions (checked on load)");
             (wrap360(psi - theta - 180.0), Some(theta), Some(*psi))
         }
         _ => (wrap360(h), cell.direction, None),
@@ -265,9 +267,13 @@ pub fn expand(c: &Campaign) -> Vec<RunSpec> {
                 for si in 0..op.seeds {
                     let seed = op.first_seed + si as u64;
                     let run_id = out.len();
-                    let name = format!("{} cell {} {} heading {} seed {}", c.name, cell.id, conf.name, hi, seed);
+                    let name = format!(
+                        "{} cell {} {} heading {} seed {}",
+                        c.name, cell.id, conf.name, hi, seed
+                    );
                     let cd = conf_deg(conf);
-                    let placeholder = scenario_text(op, &name, op.duration, &sea, cd, seed, RAO_PLACEHOLDER);
+                    let placeholder =
+                        scenario_text(op, &name, op.duration, &sea, cd, seed, RAO_PLACEHOLDER);
                     let key = key_of(op, &placeholder);
                     out.push(RunSpec {
                         campaign: c.name.clone(),
@@ -328,5 +334,13 @@ pub fn probe_scenario(op: &Operation, conf: usize) -> String {
         spreading_exponent: None,
         swell: None,
     };
-    scenario_text(op, "probe", 2.0, &sea, conf_deg(&op.configurations[conf]), 0, &op.rao)
+    scenario_text(
+        op,
+        "probe",
+        2.0,
+        &sea,
+        conf_deg(&op.configurations[conf]),
+        0,
+        &op.rao,
+    )
 }

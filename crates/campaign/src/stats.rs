@@ -162,10 +162,10 @@ impl Estimate {
         let mean = if n == 0 {
             f64::NAN
         } else {
-            reps.iter().sum::<f64>() / n as f64
+            reps.iter().fold(0.0, |a, b| a + b) / n as f64
         };
         let (lo, hi) = if n >= 2 {
-            let var = reps.iter().map(|r| (r - mean).powi(2)).sum::<f64>() / (n - 1) as f64;
+            let var = reps.iter().fold(0.0, |a, r| a + (r - mean).powi(2)) / (n - 1) as f64;
             let half = student_t_quantile(0.5 + CONFIDENCE / 2.0, (n - 1) as f64)
                 * (var / n as f64).sqrt();
             let (mut lo, mut hi) = (mean - half, mean + half);
@@ -200,7 +200,12 @@ mod tests {
         let exact2 = (2.0 * p - 1.0) / (2.0 * p * (1.0 - p)).sqrt();
         assert!((student_t_quantile(p, 2.0) - exact2).abs() < 1e-9 * exact2);
         // printed tables (e.g. Abramowitz & Stegun table 26.10), 0.975 quantile
-        for (nu, t) in [(3.0, 3.182446), (4.0, 2.776445), (9.0, 2.262157), (29.0, 2.045230)] {
+        for (nu, t) in [
+            (3.0, 3.182446),
+            (4.0, 2.776445),
+            (9.0, 2.262157),
+            (29.0, 2.045230),
+        ] {
             assert!(
                 (student_t_quantile(p, nu) - t).abs() < 2e-6,
                 "ν = {nu}: {}",

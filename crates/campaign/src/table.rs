@@ -143,9 +143,10 @@ impl ResultsTable {
                 .map_err(perr)?;
             let mut rg = w.next_row_group().map_err(perr)?;
             for (j, (_, kind)) in self.columns.iter().enumerate() {
-                let mut col = rg.next_column().map_err(perr)?.ok_or_else(|| {
-                    CampaignError::Output("Parquet writer lost a column".into())
-                })?;
+                let mut col = rg
+                    .next_column()
+                    .map_err(perr)?
+                    .ok_or_else(|| CampaignError::Output("Parquet writer lost a column".into()))?;
                 match kind {
                     Kind::Int => {
                         let v: Vec<i64> = self
@@ -156,7 +157,9 @@ impl ResultsTable {
                                 _ => 0,
                             })
                             .collect();
-                        col.typed::<Int64Type>().write_batch(&v, None, None).map_err(perr)?;
+                        col.typed::<Int64Type>()
+                            .write_batch(&v, None, None)
+                            .map_err(perr)?;
                     }
                     Kind::Float => {
                         let mut v = Vec::new();

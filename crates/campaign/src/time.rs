@@ -61,7 +61,13 @@ pub fn parse_iso(text: &str) -> Result<f64, String> {
             .and_then(|t| t.parse::<i64>().ok())
             .ok_or_else(|| bad("a date or time field is not a number"))
     };
-    let (y, mo, d, h, mi) = (num(0..4)?, num(5..7)?, num(8..10)?, num(11..13)?, num(14..16)?);
+    let (y, mo, d, h, mi) = (
+        num(0..4)?,
+        num(5..7)?,
+        num(8..10)?,
+        num(11..13)?,
+        num(14..16)?,
+    );
     if !(1..=12).contains(&mo) {
         return Err(bad("month outside 1..12"));
     }
@@ -126,8 +132,18 @@ pub fn month_of(t: f64) -> u8 {
 
 /// English month names, January first.
 pub const MONTHS: [&str; 12] = [
-    "January", "February", "March", "April", "May", "June", "July", "August", "September",
-    "October", "November", "December",
+    "January",
+    "February",
+    "March",
+    "April",
+    "May",
+    "June",
+    "July",
+    "August",
+    "September",
+    "October",
+    "November",
+    "December",
 ];
 
 #[cfg(test)]

@@ -47,7 +47,13 @@ fn scatter_operability_by_hand() {
         .rev() // any order
         .map(|s| {
             let (e, p) = hand(s.cell_id, s.heading_id, s.seed_id);
-            row(s, &[("window.tip_error_max_m", e), ("window.power_peak_total_kw", p)])
+            row(
+                s,
+                &[
+                    ("window.tip_error_max_m", e),
+                    ("window.power_peak_total_kw", p),
+                ],
+            )
         })
         .collect();
     let a = assemble(&c, &rows).unwrap();
@@ -80,7 +86,10 @@ fn scatter_operability_by_hand() {
     close(ans.overall_hs, (w[0] + w[1]) / total);
     // limiting criteria: cell 1 tip error (mean u 0.7/0.9), cell 2 power (350/300)
     assert_eq!(ans.cells[1].limiting, "tip_error_max");
-    assert!((ans.cells[1].utilisation.unwrap() - (0.1 / 0.3 + 0.1 / 0.3 + 0.5 / 0.3) / 3.0).abs() < 1e-15);
+    assert!(
+        (ans.cells[1].utilisation.unwrap() - (0.1 / 0.3 + 0.1 / 0.3 + 0.5 / 0.3) / 3.0).abs()
+            < 1e-15
+    );
     assert_eq!(ans.cells[2].limiting, "power_peak_total");
     assert!((ans.cells[2].utilisation.unwrap() - 350.0 / 300.0).abs() < 1e-12);
     // share of the non-operable probability: cell 1 0.3·(1/3), cell 2 0.2·1
@@ -95,7 +104,10 @@ fn scatter_operability_by_hand() {
         let (e, p) = hand(s.cell_id, s.heading_id, s.seed_id);
         let operable = e <= 0.3 && p <= 300.0;
         assert_eq!(a.table.number(i, "run_id"), Some(i as f64));
-        assert_eq!(a.table.number(i, "operable"), Some(f64::from(u8::from(operable))));
+        assert_eq!(
+            a.table.number(i, "operable"),
+            Some(f64::from(u8::from(operable)))
+        );
         assert_eq!(a.table.number(i, "u.tip_error_max"), Some(e / 0.3));
         assert_eq!(a.table.number(i, "seed"), Some(s.seed as f64));
     }
@@ -109,13 +121,19 @@ fn rows_of_another_campaign_or_missing_rows_are_refused() {
     let mut rows: Vec<RunRow> = specs.iter().map(|s| row(s, &[])).collect();
     rows.pop();
     let e = assemble(&c, &rows).unwrap_err().to_string();
-    assert!(e.contains("1 of 18 runs have no row") && e.contains("run 17"), "{e}");
+    assert!(
+        e.contains("1 of 18 runs have no row") && e.contains("run 17"),
+        "{e}"
+    );
     rows.push(RunRow {
         key: "0123456789abcdef".into(),
         ..row(&specs[17], &[])
     });
     let e = assemble(&c, &rows).unwrap_err().to_string();
-    assert!(e.contains("run 17") && e.contains("another campaign"), "{e}");
+    assert!(
+        e.contains("run 17") && e.contains("another campaign"),
+        "{e}"
+    );
 }
 
 /// Six hourly records across the end of January: Hs 1.2 (cell A) or 2.2 m (cell B).
@@ -143,7 +161,11 @@ fn series_months_windows_and_go_no_go_by_hand() {
         .iter()
         .map(|s| {
             // cell A passes; cell B passes with seed 0 only
-            let e = if s.cell_id == 1 && s.seed_id == 1 { 0.6 } else { 0.1 };
+            let e = if s.cell_id == 1 && s.seed_id == 1 {
+                0.6
+            } else {
+                0.1
+            };
             row(s, &[("window.tip_error_max_m", e)])
         })
         .collect();

@@ -12,7 +12,8 @@ fn base_campaign(sea: &str, criteria: &str) -> String {
 }
 
 const SCATTER_SEA: &str = "[sea]\nkind = \"scatter\"\nfile = \"d.csv\"\n";
-const SERIES_SEA: &str = "[sea]\nkind = \"series\"\nfile = \"s.csv\"\ninterval = { value = 1, unit = \"h\" }\n";
+const SERIES_SEA: &str =
+    "[sea]\nkind = \"series\"\nfile = \"s.csv\"\ninterval = { value = 1, unit = \"h\" }\n";
 const OK_CRIT: &str = "tip_error_max = { value = 0.3, unit = \"m\" }\n";
 
 /// The error text of loading `files`.
@@ -25,12 +26,18 @@ fn refusal(files: &[(&str, &str)]) -> String {
 }
 
 fn assert_names(msg: &str, file: &str, line: usize, key: &str) {
-    assert!(msg.contains(&format!("{file}:{line}: {key}: ")), "expected {file}:{line}: {key}: in\n{msg}");
+    assert!(
+        msg.contains(&format!("{file}:{line}: {key}: ")),
+        "expected {file}:{line}: {key}: in\n{msg}"
+    );
 }
 
 #[test]
 fn a_good_campaign_loads() {
-    let (_d, c) = campaign(&[("c.toml", &base_campaign(SCATTER_SEA, OK_CRIT)), ("d.csv", TINY_SCATTER)]);
+    let (_d, c) = campaign(&[
+        ("c.toml", &base_campaign(SCATTER_SEA, OK_CRIT)),
+        ("d.csv", TINY_SCATTER),
+    ]);
     let c = c.unwrap();
     assert_eq!(c.cells.len(), 3);
     assert_eq!(c.n_runs(), 6);
@@ -41,18 +48,33 @@ fn a_good_campaign_loads() {
 #[test]
 fn unknown_criterion_is_refused_with_its_line() {
     let msg = refusal(&[
-        ("c.toml", &base_campaign(SCATTER_SEA, "tip_error_max = 0.3\ntip_wobble = { value = 1, unit = \"m\" }\n")),
+        (
+            "c.toml",
+            &base_campaign(
+                SCATTER_SEA,
+                "tip_error_max = 0.3\ntip_wobble = { value = 1, unit = \"m\" }\n",
+            ),
+        ),
         ("d.csv", TINY_SCATTER),
     ]);
     // [criteria] is on line 15, tip_error_max 16, tip_wobble 17
     assert_names(&msg, "c.toml", 17, "criteria.tip_wobble");
-    assert!(msg.contains("unknown criterion") && msg.contains("tip_acceleration"), "{msg}");
+    assert!(
+        msg.contains("unknown criterion") && msg.contains("tip_acceleration"),
+        "{msg}"
+    );
 }
 
 #[test]
 fn a_limit_in_the_wrong_unit_is_refused() {
     let msg = refusal(&[
-        ("c.toml", &base_campaign(SCATTER_SEA, "power_peak_total = { value = 300, unit = \"bar\" }\n")),
+        (
+            "c.toml",
+            &base_campaign(
+                SCATTER_SEA,
+                "power_peak_total = { value = 300, unit = \"bar\" }\n",
+            ),
+        ),
         ("d.csv", TINY_SCATTER),
     ]);
     assert_names(&msg, "c.toml", 16, "criteria.power_peak_total");
@@ -65,8 +87,14 @@ fn empty_diagram_is_refused() {
         ("c.toml", &base_campaign(SCATTER_SEA, OK_CRIT)),
         ("d.csv", "# nothing\nhs [m],tp [s],occurrences\n1,7,0\n"),
     ]);
-    assert!(msg.contains("d.csv:2: occurrences: ") && msg.contains("empty"), "{msg}");
-    let msg = refusal(&[("c.toml", &base_campaign(SCATTER_SEA, OK_CRIT)), ("d.csv", "# nothing at all\n")]);
+    assert!(
+        msg.contains("d.csv:2: occurrences: ") && msg.contains("empty"),
+        "{msg}"
+    );
+    let msg = refusal(&[
+        ("c.toml", &base_campaign(SCATTER_SEA, OK_CRIT)),
+        ("d.csv", "# nothing at all\n"),
+    ]);
     assert!(msg.contains("d.csv") && msg.contains("empty"), "{msg}");
 }
 
@@ -74,7 +102,10 @@ fn empty_diagram_is_refused() {
 fn probabilities_not_summing_to_one_are_refused() {
     let msg = refusal(&[
         ("c.toml", &base_campaign(SCATTER_SEA, OK_CRIT)),
-        ("d.csv", "hs [m],tp [s],probability\n1,7,0.5\n2,8,0.3\n3,9,0.1\n"),
+        (
+            "d.csv",
+            "hs [m],tp [s],probability\n1,7,0.5\n2,8,0.3\n3,9,0.1\n",
+        ),
     ]);
     assert_names(&msg, "d.csv", 1, "probability");
     assert!(msg.contains("sum to 0.9"), "{msg}");
@@ -104,7 +135,10 @@ const SERIES_OK: &str = "time,hs [m],tp [s]\n1995-01-01T00:00Z,1.2,7\n1995-01-01
 
 #[test]
 fn a_good_series_loads_and_bins() {
-    let (_d, c) = campaign(&[("c.toml", &base_campaign(SERIES_SEA, OK_CRIT)), ("s.csv", SERIES_OK)]);
+    let (_d, c) = campaign(&[
+        ("c.toml", &base_campaign(SERIES_SEA, OK_CRIT)),
+        ("s.csv", SERIES_OK),
+    ]);
     let c = c.unwrap();
     assert_eq!(c.conditions.len(), 3);
     // Hs 1.2, 1.3, 1.4 m all in [1.0, 1.5) and Tp 7 s in [7, 8): one cell at its class centre
@@ -130,10 +164,16 @@ fn series_with_a_duplicate_or_backward_time_is_refused() {
         ("s.csv", "time,hs [m],tp [s]\n1995-01-01T00:00Z,1.2,7\n1995-01-01T01:00Z,1.3,7\n1995-01-01T01:00Z,1.4,7\n"),
     ]);
     assert_names(&msg, "s.csv", 4, "time");
-    assert!(msg.contains("duplicate time") && msg.contains("line 3"), "{msg}");
+    assert!(
+        msg.contains("duplicate time") && msg.contains("line 3"),
+        "{msg}"
+    );
     let msg = refusal(&[
         ("c.toml", &base_campaign(SERIES_SEA, OK_CRIT)),
-        ("s.csv", "time,hs [m],tp [s]\n1995-01-01T01:00Z,1.2,7\n1995-01-01T00:00Z,1.3,7\n"),
+        (
+            "s.csv",
+            "time,hs [m],tp [s]\n1995-01-01T01:00Z,1.2,7\n1995-01-01T00:00Z,1.3,7\n",
+        ),
     ]);
     assert_names(&msg, "s.csv", 3, "time");
     assert!(msg.contains("goes back"), "{msg}");
@@ -143,7 +183,10 @@ fn series_with_a_duplicate_or_backward_time_is_refused() {
 fn series_value_and_column_errors() {
     let msg = refusal(&[
         ("c.toml", &base_campaign(SERIES_SEA, OK_CRIT)),
-        ("s.csv", "time,hs [m],tp [s]\n1995-01-01T00:00Z,1.2,7\n1995-01-01T01:00Z,,7\n"),
+        (
+            "s.csv",
+            "time,hs [m],tp [s]\n1995-01-01T00:00Z,1.2,7\n1995-01-01T01:00Z,,7\n",
+        ),
     ]);
     assert_names(&msg, "s.csv", 3, "hs");
     let msg = refusal(&[
@@ -154,7 +197,10 @@ fn series_value_and_column_errors() {
     assert!(msg.contains("missing column"), "{msg}");
     let msg = refusal(&[
         ("c.toml", &base_campaign(SERIES_SEA, OK_CRIT)),
-        ("s.csv", "time,hs [m],tp [s]\n1995-01-01T00:00Z,1.2,7\n1995-13-01T01:00Z,1.3,7\n"),
+        (
+            "s.csv",
+            "time,hs [m],tp [s]\n1995-01-01T00:00Z,1.2,7\n1995-13-01T01:00Z,1.3,7\n",
+        ),
     ]);
     assert_names(&msg, "s.csv", 3, "time");
 }
@@ -166,31 +212,46 @@ fn campaign_key_errors() {
     let msg = refusal(&[("c.toml", &text), ("d.csv", TINY_SCATTER)]);
     assert_names(&msg, "c.toml", 11, "operation.sede");
     // a heading strategy that does not exist
-    let text = base_campaign(SCATTER_SEA, OK_CRIT).replace("strategy = \"relative\"", "strategy = \"lucky\"");
+    let text = base_campaign(SCATTER_SEA, OK_CRIT)
+        .replace("strategy = \"relative\"", "strategy = \"lucky\"");
     let msg = refusal(&[("c.toml", &text), ("d.csv", TINY_SCATTER)]);
     assert_names(&msg, "c.toml", 12, "operation.heading.strategy");
     // no criteria
-    let msg = refusal(&[("c.toml", &base_campaign(SCATTER_SEA, "")), ("d.csv", TINY_SCATTER)]);
-    assert!(msg.contains("criteria") && msg.contains("at least one criterion"), "{msg}");
+    let msg = refusal(&[
+        ("c.toml", &base_campaign(SCATTER_SEA, "")),
+        ("d.csv", TINY_SCATTER),
+    ]);
+    assert!(
+        msg.contains("criteria") && msg.contains("at least one criterion"),
+        "{msg}"
+    );
     // a fixed vessel heading without directions
-    let text = base_campaign(SCATTER_SEA, OK_CRIT)
-        .replace("strategy = \"relative\"\nrelative = { value = 150, unit = \"deg\" }", "strategy = \"fixed\"\nvessel = { value = 270, unit = \"deg\" }");
+    let text = base_campaign(SCATTER_SEA, OK_CRIT).replace(
+        "strategy = \"relative\"\nrelative = { value = 150, unit = \"deg\" }",
+        "strategy = \"fixed\"\nvessel = { value = 270, unit = \"deg\" }",
+    );
     let msg = refusal(&[("c.toml", &text), ("d.csv", TINY_SCATTER)]);
-    assert!(msg.contains("operation.heading.strategy") && msg.contains("direction"), "{msg}");
+    assert!(
+        msg.contains("operation.heading.strategy") && msg.contains("direction"),
+        "{msg}"
+    );
     // runs too short for the evaluation window (lock at 10 s + 10 s)
-    let text = base_campaign(SCATTER_SEA, OK_CRIT).replace("value = 30, unit = \"s\"", "value = 15, unit = \"s\"");
+    let text = base_campaign(SCATTER_SEA, OK_CRIT)
+        .replace("value = 30, unit = \"s\"", "value = 15, unit = \"s\"");
     let msg = refusal(&[("c.toml", &text), ("d.csv", TINY_SCATTER)]);
     assert_names(&msg, "c.toml", 9, "operation.duration");
 }
 
 #[test]
 fn a_base_scenario_with_its_own_sea_is_refused_in_its_file() {
-    let text = base_campaign(SCATTER_SEA, OK_CRIT).replace("[operation]\n", "[operation]\nscenario = \"b.toml\"\n");
+    let text = base_campaign(SCATTER_SEA, OK_CRIT)
+        .replace("[operation]\n", "[operation]\nscenario = \"b.toml\"\n");
     let base = "[scenario]\nname = \"b\"\nmode = \"offshore\"\nduration = 60\n\n[sea_state]\nhs = 2\ntp = 8\nheading = 3.14\n";
     let msg = refusal(&[("c.toml", &text), ("d.csv", TINY_SCATTER), ("b.toml", base)]);
     assert!(msg.contains("b.toml:6: sea_state: "), "{msg}");
     // and a base scenario with a typo is refused in its file, at its line
-    let base = "[scenario]\nname = \"b\"\nmode = \"offshore\"\nduration = 60\n[start]\nslew_angel = 1\n";
+    let base =
+        "[scenario]\nname = \"b\"\nmode = \"offshore\"\nduration = 60\n[start]\nslew_angel = 1\n";
     let msg = refusal(&[("c.toml", &text), ("d.csv", TINY_SCATTER), ("b.toml", base)]);
     assert!(msg.contains("b.toml:6: start.slew_angel: "), "{msg}");
 }

@@ -58,10 +58,11 @@ fn pct(v: f64) -> String {
 /// Runs `gangway campaign`.
 pub fn main(a: Args) -> Result<(), Failure> {
     let c = Campaign::load(&a.campaign).map_err(fail)?;
-    let out = a
-        .out
-        .clone()
-        .unwrap_or_else(|| PathBuf::from("out").join("campaigns").join(crate::sanitize(&c.name)));
+    let out = a.out.clone().unwrap_or_else(|| {
+        PathBuf::from("out")
+            .join("campaigns")
+            .join(crate::sanitize(&c.name))
+    });
     let jobs = a.jobs.map(|j| j as usize).unwrap_or_else(|| {
         std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get)
     });
@@ -124,7 +125,9 @@ pub fn main(a: Args) -> Result<(), Failure> {
     let ans = &done.answers;
     for ca in &ans.configurations {
         let ci = match (ca.overall.lo, ca.overall.hi) {
-            (Some(l), Some(h)) => format!(" [{} – {}, 95 % from {} seeds]", pct(l), pct(h), ans.seeds),
+            (Some(l), Some(h)) => {
+                format!(" [{} – {}, 95 % from {} seeds]", pct(l), pct(h), ans.seeds)
+            }
             _ => String::new(),
         };
         say(&format!(
@@ -142,7 +145,10 @@ pub fn main(a: Args) -> Result<(), Failure> {
             .map(|(k, s)| format!("{k} {}", pct(*s)))
             .collect();
         if !lim.is_empty() {
-            say(&format!("    limiting (share of the non-operable time): {}", lim.join(", ")));
+            say(&format!(
+                "    limiting (share of the non-operable time): {}",
+                lim.join(", ")
+            ));
         }
         if let Some(w) = &ca.windows {
             say(&format!(
@@ -152,7 +158,10 @@ pub fn main(a: Args) -> Result<(), Failure> {
         }
     }
     if ans.failed_runs > 0 {
-        say(&format!("  {} run(s) failed (results.csv: status, message)", ans.failed_runs));
+        say(&format!(
+            "  {} run(s) failed (results.csv: status, message)",
+            ans.failed_runs
+        ));
     }
     say(&format!("outputs in {}", out.display()));
     Ok(())

@@ -433,7 +433,9 @@ impl Campaign {
                 return Err(d.err("sea.gamma", "only JONSWAP has a γ").into());
             }
             if g < 1.0 {
-                return Err(d.err("sea.gamma", format!("expected γ ≥ 1, got {g}")).into());
+                return Err(d
+                    .err("sea.gamma", format!("expected γ ≥ 1, got {g}"))
+                    .into());
             }
             Some(g)
         } else {
@@ -456,15 +458,30 @@ impl Campaign {
         };
         let is_series = kind != SeaKind::Scatter;
         let (hs_bin, tp_bin, interval) = if is_series {
-            let hb = if d.has("sea.bins.hs") { d.pos("sea.bins.hs", Dim::Length)? } else { 0.5 };
-            let tb = if d.has("sea.bins.tp") { d.pos("sea.bins.tp", Dim::Time)? } else { 1.0 };
-            let iv = if d.has("sea.interval") { Some(d.pos("sea.interval", Dim::Time)?) } else { None };
+            let hb = if d.has("sea.bins.hs") {
+                d.pos("sea.bins.hs", Dim::Length)?
+            } else {
+                0.5
+            };
+            let tb = if d.has("sea.bins.tp") {
+                d.pos("sea.bins.tp", Dim::Time)?
+            } else {
+                1.0
+            };
+            let iv = if d.has("sea.interval") {
+                Some(d.pos("sea.interval", Dim::Time)?)
+            } else {
+                None
+            };
             (hb, tb, iv)
         } else {
             for k in ["sea.bins", "sea.interval", "sea.columns", "sea.partitions"] {
                 if d.has(k) {
                     return Err(d
-                        .err(k, "only a series (kind = \"series\" or \"forecast\") has this")
+                        .err(
+                            k,
+                            "only a series (kind = \"series\" or \"forecast\") has this",
+                        )
                         .into());
                 }
             }
@@ -487,7 +504,10 @@ impl Campaign {
             (NORTH_ATLANTIC.to_string(), file.clone())
         } else if file.starts_with("builtin:") {
             return Err(d
-                .err(file_key, format!("unknown built-in data `{file}`; built in: {NORTH_ATLANTIC_NAME}"))
+                .err(
+                    file_key,
+                    format!("unknown built-in data `{file}`; built in: {NORTH_ATLANTIC_NAME}"),
+                )
                 .into());
         } else {
             let p = d.dir.join(&file);
@@ -505,7 +525,9 @@ impl Campaign {
             window_hours: if d.has("answers.window_hours") {
                 let v = list(d, "answers.window_hours", Dim::Time)?;
                 if v.iter().any(|h| *h <= 0.0) {
-                    return Err(d.err("answers.window_hours", "window lengths must be positive").into());
+                    return Err(d
+                        .err("answers.window_hours", "window lengths must be positive")
+                        .into());
                 }
                 v.iter().map(|s| s / 3600.0).collect()
             } else {
@@ -515,7 +537,10 @@ impl Campaign {
                 let p = d.num_or("answers.go_probability", Dim::Dimensionless, 1.0)?;
                 if !(p > 0.0 && p <= 1.0) {
                     return Err(d
-                        .err("answers.go_probability", format!("expected a fraction in (0, 1], got {p}"))
+                        .err(
+                            "answers.go_probability",
+                            format!("expected a fraction in (0, 1], got {p}"),
+                        )
                         .into());
                 }
                 p
@@ -560,7 +585,8 @@ impl Campaign {
             sea.tz_classes = diag.tz;
             build_scatter_cells(&sea, &op, diag)?
         };
-        if matches!(op.heading, Heading::Fixed(_)) && conditions.iter().any(|c| c.sector.is_none()) {
+        if matches!(op.heading, Heading::Fixed(_)) && conditions.iter().any(|c| c.sector.is_none())
+        {
             return Err(d
                 .err(
                     "operation.heading.strategy",
@@ -600,28 +626,37 @@ impl Campaign {
 /// errors name its own file and line), compiles its gangway, and compiles the scenario of a
 /// short probe run (the RAO file, the start configuration).
 fn operation(d: &Doc) -> Result<Operation, CampaignError> {
-    let (scenario_file, scenario_text, base_dir, base_name) = match d.str_opt("operation.scenario")? {
-        Some(p) => {
-            let path = d.dir.join(&p);
-            let text = std::fs::read_to_string(&path).map_err(|e| {
-                d.err("operation.scenario", format!("cannot read `{}`: {e}", path.display()))
-            })?;
-            let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
-            (Some(path.clone()), text, dir, path.display().to_string())
-        }
-        None => (
-            None,
-            DEFAULT_BASE_SCENARIO.to_string(),
-            d.dir.clone(),
-            "builtin:campaign_base.toml".to_string(),
-        ),
-    };
+    let (scenario_file, scenario_text, base_dir, base_name) =
+        match d.str_opt("operation.scenario")? {
+            Some(p) => {
+                let path = d.dir.join(&p);
+                let text = std::fs::read_to_string(&path).map_err(|e| {
+                    d.err(
+                        "operation.scenario",
+                        format!("cannot read `{}`: {e}", path.display()),
+                    )
+                })?;
+                let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+                (Some(path.clone()), text, dir, path.display().to_string())
+            }
+            None => (
+                None,
+                DEFAULT_BASE_SCENARIO.to_string(),
+                d.dir.clone(),
+                "builtin:campaign_base.toml".to_string(),
+            ),
+        };
     let abs_dir = std::fs::canonicalize(&base_dir).unwrap_or(base_dir.clone());
     let bd = Doc::parse(&scenario_text, &base_name, &abs_dir)?;
     for k in ["sea_state", "motion"] {
         if bd.has(k) {
             return Err(bd
-                .err(k, format!("a campaign's base scenario has no [{k}]: the campaign gives the sea state"))
+                .err(
+                    k,
+                    format!(
+                        "a campaign's base scenario has no [{k}]: the campaign gives the sea state"
+                    ),
+                )
                 .into());
         }
     }
@@ -631,8 +666,12 @@ fn operation(d: &Doc) -> Result<Operation, CampaignError> {
     let amc_on_time = model.plc.amc_on_time;
     // the gangway parameter file and the RAOs enter the run keys by content
     let params_digest = match &base.params {
-        gw_scenario::scenario::ParamsSource::Builtin => fnv1a(gw_scenario::BUILTIN_PARAMS.as_bytes()),
-        gw_scenario::scenario::ParamsSource::File(p) => std::fs::read(p).map(|b| fnv1a(&b)).unwrap_or(0),
+        gw_scenario::scenario::ParamsSource::Builtin => {
+            fnv1a(gw_scenario::BUILTIN_PARAMS.as_bytes())
+        }
+        gw_scenario::scenario::ParamsSource::File(p) => {
+            std::fs::read(p).map(|b| fnv1a(&b)).unwrap_or(0)
+        }
     };
     let rao_key = "operation.rao";
     let (rao, rao_digest) = match d.str_opt(rao_key)?.as_deref() {
@@ -645,7 +684,10 @@ fn operation(d: &Doc) -> Result<Operation, CampaignError> {
             let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("");
             if ext != "csv" && ext != "nc" {
                 return Err(d
-                    .err(rao_key, "expected \"sample_sov\", a .csv (gw-sea table) or a .nc (Capytaine) file")
+                    .err(
+                        rao_key,
+                        "expected \"sample_sov\", a .csv (gw-sea table) or a .nc (Capytaine) file",
+                    )
                     .into());
             }
             let dg = file_digest(&path, d, rao_key)?;
@@ -658,7 +700,10 @@ fn operation(d: &Doc) -> Result<Operation, CampaignError> {
         Some("chm") => true,
         Some(o) => {
             return Err(d
-                .err("operation.mode", format!("expected \"ptm\" or \"chm\", got \"{o}\""))
+                .err(
+                    "operation.mode",
+                    format!("expected \"ptm\" or \"chm\", got \"{o}\""),
+                )
                 .into())
         }
     };
@@ -680,8 +725,12 @@ fn operation(d: &Doc) -> Result<Operation, CampaignError> {
     let first_seed = integer(d, "operation.first_seed", 0.0)?.unwrap_or(1);
     let hk = "operation.heading";
     let heading = match d.str(&format!("{hk}.strategy"))?.as_str() {
-        "fixed" => Heading::Fixed(crate::spec::deg(d.num(&format!("{hk}.vessel"), Dim::Angle)?)),
-        "relative" => Heading::Relative(crate::spec::deg(d.num(&format!("{hk}.relative"), Dim::Angle)?)),
+        "fixed" => Heading::Fixed(crate::spec::deg(
+            d.num(&format!("{hk}.vessel"), Dim::Angle)?,
+        )),
+        "relative" => Heading::Relative(crate::spec::deg(
+            d.num(&format!("{hk}.relative"), Dim::Angle)?,
+        )),
         "best" => {
             let c: Vec<f64> = list(d, &format!("{hk}.candidates"), Dim::Angle)?
                 .iter()
@@ -689,7 +738,10 @@ fn operation(d: &Doc) -> Result<Operation, CampaignError> {
                 .collect();
             if c.len() < 2 {
                 return Err(d
-                    .err(&format!("{hk}.candidates"), "the best of a set needs at least two headings")
+                    .err(
+                        &format!("{hk}.candidates"),
+                        "the best of a set needs at least two headings",
+                    )
                     .into());
             }
             Heading::Best(c)
@@ -769,7 +821,8 @@ fn operation(d: &Doc) -> Result<Operation, CampaignError> {
 pub(crate) fn lines(text: &str) -> impl Iterator<Item = (usize, Vec<&str>)> {
     text.lines().enumerate().filter_map(|(i, l)| {
         let t = l.trim();
-        (!t.is_empty() && !t.starts_with('#')).then(|| (i + 1, t.split(',').map(str::trim).collect()))
+        (!t.is_empty() && !t.starts_with('#'))
+            .then(|| (i + 1, t.split(',').map(str::trim).collect()))
     })
 }
 
@@ -803,8 +856,14 @@ fn build_scatter_cells(
         if r.weight == 0.0 {
             continue;
         }
-        let sector = r.direction.map(|dir| sector_of(dir, sea.sectors.unwrap_or(1)));
-        let key = (ordered(r.hs), ordered(r.period), if fixed { sector } else { None });
+        let sector = r
+            .direction
+            .map(|dir| sector_of(dir, sea.sectors.unwrap_or(1)));
+        let key = (
+            ordered(r.hs),
+            ordered(r.period),
+            if fixed { sector } else { None },
+        );
         map.entry(key).or_default().push(conditions.len());
         conditions.push(Condition {
             weight: r.weight / total,

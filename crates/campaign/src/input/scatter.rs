@@ -50,7 +50,12 @@ fn err(file: &str, line: usize, key: &str, message: impl Into<String>) -> FileEr
 pub fn read(text: &str, file: &str, sectors: Option<usize>) -> Result<Diagram, FileError> {
     let mut records = super::lines(text);
     let (hline, header) = records.next().ok_or_else(|| {
-        err(file, 0, "(file)", "the scatter diagram is empty (no header, no classes)")
+        err(
+            file,
+            0,
+            "(file)",
+            "the scatter diagram is empty (no header, no classes)",
+        )
     })?;
     let mut col: [Option<(usize, String)>; 4] = Default::default(); // hs, period, weight, direction
     let mut tz = false;
@@ -78,7 +83,12 @@ pub fn read(text: &str, file: &str, sectors: Option<usize>) -> Result<Diagram, F
             }
         };
         if col[slot].is_some() {
-            return Err(err(file, hline, cell, "a second column of the same quantity"));
+            return Err(err(
+                file,
+                hline,
+                cell,
+                "a second column of the same quantity",
+            ));
         }
         col[slot] = Some((i, unit));
     }
@@ -93,13 +103,30 @@ pub fn read(text: &str, file: &str, sectors: Option<usize>) -> Result<Diagram, F
     let hs_f = match hs_u.as_str() {
         "" | "m" => 1.0,
         "cm" => 0.01,
-        o => return Err(err(file, hline, "hs", format!("unit `{o}`: expected m or cm"))),
+        o => {
+            return Err(err(
+                file,
+                hline,
+                "hs",
+                format!("unit `{o}`: expected m or cm"),
+            ))
+        }
     };
     if !matches!(p_u.as_str(), "" | "s") {
-        return Err(err(file, hline, if tz { "tz" } else { "tp" }, format!("unit `{p_u}`: expected s")));
+        return Err(err(
+            file,
+            hline,
+            if tz { "tz" } else { "tp" },
+            format!("unit `{p_u}`: expected s"),
+        ));
     }
     if !matches!(w_u.as_str(), "" | "-") {
-        return Err(err(file, hline, "occurrences", format!("unit `{w_u}`: expected none or -")));
+        return Err(err(
+            file,
+            hline,
+            "occurrences",
+            format!("unit `{w_u}`: expected none or -"),
+        ));
     }
     let dir = match &col[3] {
         None => None,
@@ -107,7 +134,14 @@ pub fn read(text: &str, file: &str, sectors: Option<usize>) -> Result<Diagram, F
             let f = match u.as_str() {
                 "" | "deg" => 1.0,
                 "rad" => 180.0 / std::f64::consts::PI,
-                o => return Err(err(file, hline, "direction", format!("unit `{o}`: expected deg or rad"))),
+                o => {
+                    return Err(err(
+                        file,
+                        hline,
+                        "direction",
+                        format!("unit `{o}`: expected deg or rad"),
+                    ))
+                }
             };
             if sectors.is_none() {
                 return Err(err(
@@ -120,7 +154,11 @@ pub fn read(text: &str, file: &str, sectors: Option<usize>) -> Result<Diagram, F
             Some((*i, f))
         }
     };
-    let wname = if probability { "probability" } else { "occurrences" };
+    let wname = if probability {
+        "probability"
+    } else {
+        "occurrences"
+    };
     let pname = if tz { "tz" } else { "tp" };
     let mut rows: Vec<Row> = Vec::new();
     for (line, rec) in records {
@@ -129,7 +167,14 @@ pub fn read(text: &str, file: &str, sectors: Option<usize>) -> Result<Diagram, F
             t.parse::<f64>()
                 .ok()
                 .filter(|v| v.is_finite())
-                .ok_or_else(|| err(file, line, key, format!("`{t}` is not accepted (expected {what})")))
+                .ok_or_else(|| {
+                    err(
+                        file,
+                        line,
+                        key,
+                        format!("`{t}` is not accepted (expected {what})"),
+                    )
+                })
         };
         let hs = num(hs_i, "hs", "a number in m")? * hs_f;
         let period = num(p_i, pname, "a number in s")?;
@@ -138,14 +183,26 @@ pub fn read(text: &str, file: &str, sectors: Option<usize>) -> Result<Diagram, F
             return Err(err(file, line, "hs", format!("{hs} m: expected Hs > 0")));
         }
         if period <= 0.0 {
-            return Err(err(file, line, pname, format!("{period} s: expected a period > 0")));
+            return Err(err(
+                file,
+                line,
+                pname,
+                format!("{period} s: expected a period > 0"),
+            ));
         }
         if weight < 0.0 || (probability && weight > 1.0) {
             return Err(err(
                 file,
                 line,
                 wname,
-                format!("{weight}: expected {}", if probability { "a probability in [0, 1]" } else { "a count ≥ 0" }),
+                format!(
+                    "{weight}: expected {}",
+                    if probability {
+                        "a probability in [0, 1]"
+                    } else {
+                        "a count ≥ 0"
+                    }
+                ),
             ));
         }
         let direction = match dir {
@@ -174,7 +231,12 @@ pub fn read(text: &str, file: &str, sectors: Option<usize>) -> Result<Diagram, F
                 file,
                 line,
                 "hs",
-                format!("the class Hs {hs} m, {} {period} s{} is given twice (first on line {})", pname.to_uppercase(), direction.map(|d| format!(", {d}°")).unwrap_or_default(), first.line),
+                format!(
+                    "the class Hs {hs} m, {} {period} s{} is given twice (first on line {})",
+                    pname.to_uppercase(),
+                    direction.map(|d| format!(", {d}°")).unwrap_or_default(),
+                    first.line
+                ),
             ));
         }
         rows.push(Row {

@@ -104,9 +104,15 @@ pub fn columns(d: &Doc, partitions: bool) -> Result<Vec<ColumnSpec>, FileError> 
                 ))
             }
         };
-        let partition = !matches!(q, Quantity::Time | Quantity::Hs | Quantity::Tp | Quantity::Direction);
+        let partition = !matches!(
+            q,
+            Quantity::Time | Quantity::Hs | Quantity::Tp | Quantity::Direction
+        );
         if partition && !partitions && given {
-            return Err(d.err(&full, "partition columns are read only with sea.partitions = true"));
+            return Err(d.err(
+                &full,
+                "partition columns are read only with sea.partitions = true",
+            ));
         }
         if partition && !partitions {
             continue;
@@ -197,7 +203,9 @@ pub fn read(
     // (quantity, index, factor)
     let mut found: Vec<(Quantity, &'static str, usize, f64)> = Vec::new();
     for c in cols {
-        let idx = names.iter().position(|(n, _)| n.eq_ignore_ascii_case(&c.header));
+        let idx = names
+            .iter()
+            .position(|(n, _)| n.eq_ignore_ascii_case(&c.header));
         let Some(i) = idx else {
             if c.required {
                 return Err(err(
@@ -208,7 +216,11 @@ pub fn read(
                         "missing column `{}` for {} (columns: {}); name it in [sea.columns]",
                         c.header,
                         c.key,
-                        names.iter().map(|n| n.0.as_str()).collect::<Vec<_>>().join(", ")
+                        names
+                            .iter()
+                            .map(|n| n.0.as_str())
+                            .collect::<Vec<_>>()
+                            .join(", ")
                     ),
                 ));
             }
@@ -227,8 +239,14 @@ pub fn read(
             (Some(u), _) => u.clone(),
             (None, _) => hu.clone(),
         };
-        let f = factor(c.quantity, &unit)
-            .map_err(|ok| err(file, hline, &c.header, format!("unit `{unit}`: expected {ok}")))?;
+        let f = factor(c.quantity, &unit).map_err(|ok| {
+            err(
+                file,
+                hline,
+                &c.header,
+                format!("unit `{unit}`: expected {ok}"),
+            )
+        })?;
         found.push((c.quantity, c.key, i, f));
     }
     let get = |q: Quantity| found.iter().find(|f| f.0 == q).copied();
@@ -237,13 +255,22 @@ pub fn read(
     for (line, rec) in it {
         let header_of = |i: usize| names[i].0.clone();
         let value = |q: Quantity, what: &str| -> Result<Option<f64>, FileError> {
-            let Some((_, _, i, f)) = get(q) else { return Ok(None) };
+            let Some((_, _, i, f)) = get(q) else {
+                return Ok(None);
+            };
             let t = rec.get(i).copied().unwrap_or("");
             let v = t
                 .parse::<f64>()
                 .ok()
                 .filter(|v| v.is_finite())
-                .ok_or_else(|| err(file, line, &header_of(i), format!("`{t}` is not accepted (expected {what})")))?
+                .ok_or_else(|| {
+                    err(
+                        file,
+                        line,
+                        &header_of(i),
+                        format!("`{t}` is not accepted (expected {what})"),
+                    )
+                })?
                 * f;
             Ok(Some(v))
         };
@@ -251,46 +278,72 @@ pub fn read(
             let v = value(q, what)?;
             if let (Some(x), Some((_, _, i, _))) = (v, get(q)) {
                 if x <= 0.0 {
-                    return Err(err(file, line, &header_of(i), format!("{x}: expected {what}")));
+                    return Err(err(
+                        file,
+                        line,
+                        &header_of(i),
+                        format!("{x}: expected {what}"),
+                    ));
                 }
             }
             Ok(v)
         };
         let (_, _, ti, _) = get(Quantity::Time).expect("time is required");
         let t_text = rec.get(ti).copied().unwrap_or("");
-        let time = crate::time::parse_iso(t_text).map_err(|m| err(file, line, &header_of(ti), m))?;
+        let time =
+            crate::time::parse_iso(t_text).map_err(|m| err(file, line, &header_of(ti), m))?;
         let hs = positive(Quantity::Hs, "Hs > 0 in m")?.expect("hs is required");
         let tp = positive(Quantity::Tp, "Tp > 0 in s")?.expect("tp is required");
         let direction = value(Quantity::Direction, "a direction")?.map(|v| v.rem_euclid(360.0));
-        let part = |h: Quantity, p: Quantity, dq: Quantity| -> Result<Option<Partition>, FileError> {
-            if !partitions {
-                return Ok(None);
-            }
-            Ok(Some(Partition {
-                hs: positive(h, "Hs > 0 in m")?.expect("partition columns are required"),
-                tp: positive(p, "Tp > 0 in s")?.expect("partition columns are required"),
-                direction: value(dq, "a direction")?
-                    .expect("partition columns are required")
-                    .rem_euclid(360.0),
-            }))
-        };
+        let part =
+            |h: Quantity, p: Quantity, dq: Quantity| -> Result<Option<Partition>, FileError> {
+                if !partitions {
+                    return Ok(None);
+                }
+                Ok(Some(Partition {
+                    hs: positive(h, "Hs > 0 in m")?.expect("partition columns are required"),
+                    tp: positive(p, "Tp > 0 in s")?.expect("partition columns are required"),
+                    direction: value(dq, "a direction")?
+                        .expect("partition columns are required")
+                        .rem_euclid(360.0),
+                }))
+            };
         let wind = part(Quantity::WindHs, Quantity::WindTp, Quantity::WindDirection)?;
-        let swell = part(Quantity::SwellHs, Quantity::SwellTp, Quantity::SwellDirection)?;
+        let swell = part(
+            Quantity::SwellHs,
+            Quantity::SwellTp,
+            Quantity::SwellDirection,
+        )?;
         if let Some(prev) = rows.last() {
             let dt = time - prev.time;
             let tname = header_of(ti);
             if dt == 0.0 {
-                return Err(err(file, line, &tname, format!("duplicate time {t_text} (the same as line {})", prev.line)));
+                return Err(err(
+                    file,
+                    line,
+                    &tname,
+                    format!("duplicate time {t_text} (the same as line {})", prev.line),
+                ));
             }
             if dt < 0.0 {
-                return Err(err(file, line, &tname, format!("time goes back: {t_text} is before line {}", prev.line)));
+                return Err(err(
+                    file,
+                    line,
+                    &tname,
+                    format!("time goes back: {t_text} is before line {}", prev.line),
+                ));
             }
             let s = *step.get_or_insert(dt);
             if (dt - s).abs() > 1e-6 * s {
                 let what = if dt > s {
                     format!("a gap of {} h after line {} (the series must have a record every {} h; fill or cut the gap)", dt / 3600.0, prev.line, s / 3600.0)
                 } else {
-                    format!("a step of {} h after line {}, expected {} h", dt / 3600.0, prev.line, s / 3600.0)
+                    format!(
+                        "a step of {} h after line {}, expected {} h",
+                        dt / 3600.0,
+                        prev.line,
+                        s / 3600.0
+                    )
                 };
                 return Err(err(file, line, &tname, what));
             }
@@ -306,7 +359,12 @@ pub fn read(
         });
     }
     if rows.len() < 2 {
-        return Err(err(file, hline, "(file)", "a series needs at least two records"));
+        return Err(err(
+            file,
+            hline,
+            "(file)",
+            "a series needs at least two records",
+        ));
     }
     Ok(Records {
         interval: step.expect("set by the second record"),

@@ -33,11 +33,21 @@ pub const FAILED: RGBColor = RGBColor(140, 20, 30);
 
 /// Viridis anchors (matplotlib's colour map at 0, ¼, ½, ¾, 1): perceptually uniform and
 /// colour-blind safe.
-const VIRIDIS: [(u8, u8, u8); 5] = [(68, 1, 84), (59, 82, 139), (33, 145, 140), (94, 201, 98), (253, 231, 37)];
+const VIRIDIS: [(u8, u8, u8); 5] = [
+    (68, 1, 84),
+    (59, 82, 139),
+    (33, 145, 140),
+    (94, 201, 98),
+    (253, 231, 37),
+];
 
 /// The colour of operability `v` ∈ [0, 1].
 pub fn scale(v: f64) -> RGBColor {
-    let v = if v.is_finite() { v.clamp(0.0, 1.0) } else { 0.0 };
+    let v = if v.is_finite() {
+        v.clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
     let x = v * 4.0;
     let i = (x.floor() as usize).min(3);
     let f = x - i as f64;
@@ -121,7 +131,7 @@ pub struct Wedge {
 pub struct RosePanel {
     /// Title.
     pub title: String,
-    /// Label of up / right / down / left.
+    /// Label of up / right / down / left (empty: none).
     pub axes: [String; 4],
     /// Wedges.
     pub wedges: Vec<Wedge>,
@@ -254,11 +264,28 @@ impl Figure {
                 legend,
             } => {
                 let (chart_area, leg) = body.split_horizontally(WIDTH - LEGEND);
-                let x0 = boxes.iter().map(|b| b.x - b.w / 2.0).fold(f64::INFINITY, f64::min);
-                let x1 = boxes.iter().map(|b| b.x + b.w / 2.0).fold(f64::NEG_INFINITY, f64::max);
-                let y0 = boxes.iter().map(|b| b.y - b.h / 2.0).fold(f64::INFINITY, f64::min).min(0.0);
-                let y1 = boxes.iter().map(|b| b.y + b.h / 2.0).fold(f64::NEG_INFINITY, f64::max);
-                let (x0, x1, y1) = if boxes.is_empty() { (0.0, 1.0, 1.0) } else { (x0, x1, y1) };
+                let x0 = boxes
+                    .iter()
+                    .map(|b| b.x - b.w / 2.0)
+                    .fold(f64::INFINITY, f64::min);
+                let x1 = boxes
+                    .iter()
+                    .map(|b| b.x + b.w / 2.0)
+                    .fold(f64::NEG_INFINITY, f64::max);
+                let y0 = boxes
+                    .iter()
+                    .map(|b| b.y - b.h / 2.0)
+                    .fold(f64::INFINITY, f64::min)
+                    .min(0.0);
+                let y1 = boxes
+                    .iter()
+                    .map(|b| b.y + b.h / 2.0)
+                    .fold(f64::NEG_INFINITY, f64::max);
+                let (x0, x1, y1) = if boxes.is_empty() {
+                    (0.0, 1.0, 1.0)
+                } else {
+                    (x0, x1, y1)
+                };
                 let mut chart = ChartBuilder::on(&chart_area)
                     .margin(12)
                     .x_label_area_size(50)
@@ -276,16 +303,26 @@ impl Figure {
                     .draw()?;
                 let plot = chart.plotting_area();
                 for b in boxes {
-                    let r = [(b.x - b.w / 2.0, b.y - b.h / 2.0), (b.x + b.w / 2.0, b.y + b.h / 2.0)];
+                    let r = [
+                        (b.x - b.w / 2.0, b.y - b.h / 2.0),
+                        (b.x + b.w / 2.0, b.y + b.h / 2.0),
+                    ];
                     plot.draw(&Rectangle::new(r, b.color.filled()))?;
                     plot.draw(&Rectangle::new(r, WHITE.stroke_width(1)))?;
                 }
                 // labels only where they fit (boxes at least 26 px high and 40 px wide)
                 let px = |x: f64, y: f64| plot.map_coordinate(&(x, y));
                 for b in boxes {
-                    let (a, c) = (px(b.x - b.w / 2.0, b.y - b.h / 2.0), px(b.x + b.w / 2.0, b.y + b.h / 2.0));
+                    let (a, c) = (
+                        px(b.x - b.w / 2.0, b.y - b.h / 2.0),
+                        px(b.x + b.w / 2.0, b.y + b.h / 2.0),
+                    );
                     if (c.0 - a.0).abs() >= 40 && (a.1 - c.1).abs() >= 22 && !b.label.is_empty() {
-                        plot.draw(&Text::new(b.label.clone(), (b.x, b.y), centred(15, text_on(b.color))))?;
+                        plot.draw(&Text::new(
+                            b.label.clone(),
+                            (b.x, b.y),
+                            centred(15, text_on(b.color)),
+                        ))?;
                     }
                 }
                 if legend.is_empty() {
@@ -293,14 +330,17 @@ impl Figure {
                     let (lx, ly, lh) = (20, 40, 400);
                     for i in 0..lh {
                         let v = 1.0 - f64::from(i) / f64::from(lh - 1);
-                        leg.draw(&Rectangle::new([(lx, ly + i as i32), (lx + 30, ly + i as i32 + 1)], scale(v).filled()))?;
+                        leg.draw(&Rectangle::new(
+                            [(lx, ly + i), (lx + 30, ly + i + 1)],
+                            scale(v).filled(),
+                        ))?;
                     }
                     for k in 0..=4 {
                         let v = f64::from(k) / 4.0;
                         let y = ly + ((1.0 - v) * f64::from(lh - 1)) as i32;
                         leg.draw_text(&format!("{:.0} %", v * 100.0), &font(15), (lx + 40, y - 8))?;
                     }
-                    leg.draw_text("operability", &font(16), (lx, ly + lh as i32 + 16))?;
+                    leg.draw_text("operability", &font(16), (lx, ly + lh + 16))?;
                 } else {
                     let items: Vec<(String, RGBColor, bool)> =
                         legend.iter().map(|(t, c)| (t.clone(), *c, false)).collect();
@@ -354,7 +394,10 @@ impl Figure {
                         if let Some(Some((lo, hi))) = s.interval.get(i) {
                             let xc = x0 + bw / 2.0;
                             let st = BLACK.stroke_width(2);
-                            chart.draw_series(std::iter::once(PathElement::new(vec![(xc, *lo), (xc, *hi)], st)))?;
+                            chart.draw_series(std::iter::once(PathElement::new(
+                                vec![(xc, *lo), (xc, *hi)],
+                                st,
+                            )))?;
                             for y in [*lo, *hi] {
                                 chart.draw_series(std::iter::once(PathElement::new(
                                     vec![(xc - bw / 5.0, y), (xc + bw / 5.0, y)],
@@ -364,8 +407,10 @@ impl Figure {
                         }
                     }
                 }
-                let items: Vec<(String, RGBColor, bool)> =
-                    series.iter().map(|s| (s.label.clone(), s.color, false)).collect();
+                let items: Vec<(String, RGBColor, bool)> = series
+                    .iter()
+                    .map(|s| (s.label.clone(), s.color, false))
+                    .collect();
                 draw_legend(&leg, &items)?;
             }
             Content::Lines {
@@ -396,17 +441,34 @@ impl Figure {
                     if !s.band.is_empty() {
                         let mut poly: Vec<(f64, f64)> = s.band.iter().map(|b| (b.0, b.2)).collect();
                         poly.extend(s.band.iter().rev().map(|b| (b.0, b.1)));
-                        chart.draw_series(std::iter::once(Polygon::new(poly, s.color.mix(0.2).filled())))?;
+                        chart.draw_series(std::iter::once(Polygon::new(
+                            poly,
+                            s.color.mix(0.2).filled(),
+                        )))?;
                     }
                     if s.dashed {
-                        chart.draw_series(DashedLineSeries::new(s.points.clone(), 10, 6, s.color.stroke_width(3)))?;
+                        chart.draw_series(DashedLineSeries::new(
+                            s.points.clone(),
+                            10,
+                            6,
+                            s.color.stroke_width(3),
+                        ))?;
                     } else {
-                        chart.draw_series(plotters::series::LineSeries::new(s.points.clone(), s.color.stroke_width(3)))?;
+                        chart.draw_series(plotters::series::LineSeries::new(
+                            s.points.clone(),
+                            s.color.stroke_width(3),
+                        ))?;
                     }
-                    chart.draw_series(s.points.iter().map(|p| Circle::new(*p, 4, s.color.filled())))?;
+                    chart.draw_series(
+                        s.points
+                            .iter()
+                            .map(|p| Circle::new(*p, 4, s.color.filled())),
+                    )?;
                 }
-                let items: Vec<(String, RGBColor, bool)> =
-                    series.iter().map(|s| (s.label.clone(), s.color, true)).collect();
+                let items: Vec<(String, RGBColor, bool)> = series
+                    .iter()
+                    .map(|s| (s.label.clone(), s.color, true))
+                    .collect();
                 draw_legend(&leg, &items)?;
             }
             Content::Rose(panels) => {
@@ -419,24 +481,36 @@ impl Figure {
                     a.draw_text(&p.title, &centred(18, &BLACK), (cx as i32, 16))?;
                     let pt = |ang: f64, rho: f64| {
                         let t = ang.to_radians();
-                        ((cx + rho * t.sin()).round() as i32, (cy - rho * t.cos()).round() as i32)
+                        (
+                            (cx + rho * t.sin()).round() as i32,
+                            (cy - rho * t.cos()).round() as i32,
+                        )
                     };
                     for k in 1..=4 {
                         let rr = r * f64::from(k) / 4.0;
-                        a.draw(&Circle::new((cx as i32, cy as i32), rr as i32, RGBColor(215, 215, 215).stroke_width(1)))?;
+                        a.draw(&Circle::new(
+                            (cx as i32, cy as i32),
+                            rr as i32,
+                            RGBColor(215, 215, 215).stroke_width(1),
+                        ))?;
                     }
-                    for wd in &p.wedges {
+                    for (wi, wd) in p.wedges.iter().enumerate() {
                         let rho = r * wd.value.clamp(0.0, 1.0);
                         let mut poly = vec![(cx.round() as i32, cy.round() as i32)];
                         let steps = 24;
                         for s in 0..=steps {
-                            let ang = wd.angle - wd.width / 2.0 + wd.width * f64::from(s) / f64::from(steps);
+                            let ang = wd.angle - wd.width / 2.0
+                                + wd.width * f64::from(s) / f64::from(steps);
                             poly.push(pt(ang, rho));
                         }
                         a.draw(&Polygon::new(poly.clone(), scale(wd.value).filled()))?;
                         poly.push((cx.round() as i32, cy.round() as i32));
-                        a.draw(&PathElement::new(poly, RGBColor(60, 60, 60).stroke_width(1)))?;
-                        let lp = pt(wd.angle, r + 26.0);
+                        a.draw(&PathElement::new(
+                            poly,
+                            RGBColor(60, 60, 60).stroke_width(1),
+                        ))?;
+                        // neighbouring labels alternate between three radii
+                        let lp = pt(wd.angle, r + 22.0 + 17.0 * (wi % 3) as f64);
                         a.draw_text(&wd.label, &centred(13, &BLACK), lp)?;
                     }
                     for k in 1..=4 {
@@ -446,13 +520,24 @@ impl Figure {
                     }
                     let ax = [(0.0, 0), (90.0, 1), (180.0, 2), (270.0, 3)];
                     for (ang, i) in ax {
-                        let lp = pt(ang, r + 56.0);
+                        if p.axes[i].is_empty() {
+                            continue;
+                        }
+                        let lp = pt(ang, r + if i % 2 == 1 { 62.0 } else { 76.0 });
                         a.draw_text(&p.axes[i], &centred(14, &AXIS_GREY), lp)?;
                     }
                 }
                 let items = vec![
-                    ("radius and colour: operability".to_string(), scale(0.75), false),
-                    ("wedges at the direction the waves come from".to_string(), RGBColor(255, 255, 255), false),
+                    (
+                        "radius and colour: operability".to_string(),
+                        scale(0.75),
+                        false,
+                    ),
+                    (
+                        "wedges at the direction the waves come from".to_string(),
+                        RGBColor(255, 255, 255),
+                        false,
+                    ),
                 ];
                 draw_legend(&leg, &items)?;
             }
@@ -474,7 +559,9 @@ impl Figure {
         enc.set_color(png::ColorType::Rgb);
         enc.set_depth(png::BitDepth::Eight);
         enc.set_compression(png::Compression::Default);
-        let e = |e: png::EncodingError| CampaignError::Output(format!("cannot encode {}: {e}", self.stem));
+        let e = |e: png::EncodingError| {
+            CampaignError::Output(format!("cannot encode {}: {e}", self.stem))
+        };
         let mut w = enc.write_header().map_err(e)?;
         w.write_image_data(&rgb).map_err(e)?;
         w.finish().map_err(e)?;

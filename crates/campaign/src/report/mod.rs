@@ -33,7 +33,8 @@ fn esc(s: &str) -> String {
 
 fn pct(v: f64) -> String {
     if v.is_finite() {
-        format!("{:.1} %", v * 100.0)
+        // + 0.0: no "-0.0 %"
+        format!("{:.1} %", v * 100.0 + 0.0)
     } else {
         "\u{2013}".into()
     }
@@ -113,7 +114,9 @@ pub fn figures(c: &Campaign, k: usize, a: &ConfigAnswers) -> Vec<Figure> {
     let mut out = Vec::new();
     out.push(Figure {
         stem: format!("operability_map{sfx}"),
-        title: format!("Operability over Hs × {period} (share of the seeds passing every criterion){conf}"),
+        title: format!(
+            "Operability over Hs × {period} (share of the seeds passing every criterion){conf}"
+        ),
         content: Content::Grid {
             x_label: format!("{period} [s]"),
             y_label: "Hs [m]".into(),
@@ -125,8 +128,16 @@ pub fn figures(c: &Campaign, k: usize, a: &ConfigAnswers) -> Vec<Figure> {
                     y: g.hs_m,
                     w,
                     h,
-                    color: if g.limiting == NOT_SIMULATED { GREY } else { figures::scale(g.operability) },
-                    label: if g.limiting == NOT_SIMULATED { "n/s".into() } else { format!("{:.0}%", g.operability * 100.0) },
+                    color: if g.limiting == NOT_SIMULATED {
+                        GREY
+                    } else {
+                        figures::scale(g.operability)
+                    },
+                    label: if g.limiting == NOT_SIMULATED {
+                        "n/s".into()
+                    } else {
+                        format!("{:.0}%", g.operability * 100.0)
+                    },
                 })
                 .collect(),
             legend: Vec::new(),
@@ -148,7 +159,10 @@ pub fn figures(c: &Campaign, k: usize, a: &ConfigAnswers) -> Vec<Figure> {
         .iter()
         .map(|k| {
             let what = if k == NOT_SIMULATED {
-                format!("not simulated (Hs above {} m)", c.sea.hs_max.unwrap_or(f64::NAN))
+                format!(
+                    "not simulated (Hs above {} m)",
+                    c.sea.hs_max.unwrap_or(f64::NAN)
+                )
             } else if k == SIMULATION_FAILED {
                 "simulation failed".into()
             } else {
@@ -157,7 +171,10 @@ pub fn figures(c: &Campaign, k: usize, a: &ConfigAnswers) -> Vec<Figure> {
             (what, criterion_color(c, k))
         })
         .collect();
-    legend.push(("pale: every seed passes (the criterion closest to its limit)".into(), RGBColor(235, 235, 235)));
+    legend.push((
+        "pale: every seed passes (the criterion closest to its limit)".into(),
+        RGBColor(235, 235, 235),
+    ));
     out.push(Figure {
         stem: format!("limiting_map{sfx}"),
         title: format!("Limiting criterion per Hs × {period} class{conf}"),
@@ -174,7 +191,11 @@ pub fn figures(c: &Campaign, k: usize, a: &ConfigAnswers) -> Vec<Figure> {
                         y: g.hs_m,
                         w,
                         h,
-                        color: if g.operability >= 1.0 - 1e-12 { pale(col) } else { col },
+                        color: if g.operability >= 1.0 - 1e-12 {
+                            pale(col)
+                        } else {
+                            col
+                        },
                         label: format!("{:.0}%", g.operability * 100.0),
                     }
                 })
@@ -189,7 +210,11 @@ pub fn figures(c: &Campaign, k: usize, a: &ConfigAnswers) -> Vec<Figure> {
             stem: format!("months{sfx}"),
             title: format!("Operability per month, 95 % interval from the seeds{conf}"),
             content: Content::Bars {
-                groups: a.per_month.iter().map(|g| g.label[..3].to_string()).collect(),
+                groups: a
+                    .per_month
+                    .iter()
+                    .map(|g| g.label[..3].to_string())
+                    .collect(),
                 y_label: "operability [-]".into(),
                 y_max: 1.05,
                 series: vec![
@@ -252,7 +277,9 @@ pub fn figures(c: &Campaign, k: usize, a: &ConfigAnswers) -> Vec<Figure> {
         let xmax = wd.hours.iter().copied().fold(1.0, f64::max);
         out.push(Figure {
             stem: format!("persistence{sfx}"),
-            title: format!("Probability that a window of at least N hours starts at a random time{conf}"),
+            title: format!(
+                "Probability that a window of at least N hours starts at a random time{conf}"
+            ),
             content: Content::Lines {
                 x_label: "N [h]".into(),
                 y_label: "P(window ≥ N) [-]".into(),
@@ -262,7 +289,12 @@ pub fn figures(c: &Campaign, k: usize, a: &ConfigAnswers) -> Vec<Figure> {
                     LineSeries {
                         label: "simulated gangway, 95 % interval".into(),
                         color: blue,
-                        points: wd.hours.iter().zip(&wd.overall).map(|(h, e)| (*h, e.mean)).collect(),
+                        points: wd
+                            .hours
+                            .iter()
+                            .zip(&wd.overall)
+                            .map(|(h, e)| (*h, e.mean))
+                            .collect(),
                         band: wd
                             .hours
                             .iter()
@@ -274,7 +306,12 @@ pub fn figures(c: &Campaign, k: usize, a: &ConfigAnswers) -> Vec<Figure> {
                     LineSeries {
                         label: format!("Hs ≤ {} m", c.answers.hs_threshold),
                         color: GREY,
-                        points: wd.hours.iter().zip(&wd.overall_hs).map(|(h, p)| (*h, *p)).collect(),
+                        points: wd
+                            .hours
+                            .iter()
+                            .zip(&wd.overall_hs)
+                            .map(|(h, p)| (*h, *p))
+                            .collect(),
                         band: Vec::new(),
                         dashed: true,
                     },
@@ -286,11 +323,24 @@ pub fn figures(c: &Campaign, k: usize, a: &ConfigAnswers) -> Vec<Figure> {
     let mut panels = Vec::new();
     let fixed = matches!(c.operation.heading, Heading::Fixed(_));
     if !fixed {
-        let n = a.per_heading.len();
-        let width = 360.0 / (n.max(8) as f64);
+        // wedges as wide as the closest two candidates are apart, at most 45°
+        let cands = c.operation.heading.candidates();
+        let mut gap: f64 = 45.0;
+        for (i, x) in cands.iter().enumerate() {
+            for y in &cands[i + 1..] {
+                let d = (x - y).rem_euclid(360.0);
+                gap = gap.min(d.min(360.0 - d));
+            }
+        }
+        let width = gap * 0.92;
         panels.push(RosePanel {
             title: "by relative heading (bow up, port left)".into(),
-            axes: ["bow".into(), "starboard".into(), "stern".into(), "port".into()],
+            axes: [
+                "bow".into(),
+                "starboard".into(),
+                "stern".into(),
+                "port".into(),
+            ],
             wedges: a
                 .per_heading
                 .iter()
@@ -299,7 +349,7 @@ pub fn figures(c: &Campaign, k: usize, a: &ConfigAnswers) -> Vec<Figure> {
                     angle: (180.0 - beta).rem_euclid(360.0),
                     width,
                     value: g.operability.mean,
-                    label: format!("β {beta}°: {}", pct(g.operability.mean)),
+                    label: format!("{beta}°: {}", pct(g.operability.mean)),
                 })
                 .collect(),
         });
@@ -308,11 +358,15 @@ pub fn figures(c: &Campaign, k: usize, a: &ConfigAnswers) -> Vec<Figure> {
         let width = 360.0 / ns as f64;
         panels.push(RosePanel {
             title: if fixed {
-                format!("by wave direction (vessel heading {}°)", c.operation.heading.candidates()[0])
+                format!(
+                    "by wave direction (vessel heading {}°)",
+                    c.operation.heading.candidates()[0]
+                )
             } else {
                 "by wave direction (north up)".into()
             },
-            axes: ["N".into(), "E".into(), "S".into(), "W".into()],
+            // the sector labels name the directions; only north is marked
+            axes: ["N".into(), String::new(), String::new(), String::new()],
             wedges: a
                 .per_sector
                 .iter()
@@ -355,7 +409,10 @@ pub fn write(c: &Campaign, out: &Path, a: &Assembled) -> Result<Vec<PathBuf>, Ca
         for f in figures(c, k, ca) {
             let svg = f.svg()?;
             let png = f.png()?;
-            let (ps, pp) = (fig_dir.join(format!("{}.svg", f.stem)), fig_dir.join(format!("{}.png", f.stem)));
+            let (ps, pp) = (
+                fig_dir.join(format!("{}.svg", f.stem)),
+                fig_dir.join(format!("{}.png", f.stem)),
+            );
             gw_record::write_atomic(&ps, svg.as_bytes()).map_err(werr)?;
             gw_record::write_atomic(&pp, &png).map_err(werr)?;
             files.push(pp);
@@ -382,7 +439,11 @@ fn page(c: &Campaign, a: &Assembled, figs: &[(usize, Vec<(Figure, String)>)]) ->
         gw_report::html::ERROR_CATCHER,
         gw_report::html::STYLE
     );
-    let _ = write!(h, "<h1>Campaign {}</h1><div id=\"js-errors\"></div>", esc(&c.name));
+    let _ = write!(
+        h,
+        "<h1>Campaign {}</h1><div id=\"js-errors\"></div>",
+        esc(&c.name)
+    );
     if !c.description.is_empty() {
         let _ = write!(h, "<p>{}</p>", esc(&c.description));
     }
@@ -416,7 +477,9 @@ fn page(c: &Campaign, a: &Assembled, figs: &[(usize, Vec<(Figure, String)>)]) ->
     let _ = write!(h, "<th>Hs ≤ {} m</th>", c.answers.hs_threshold);
     let has_windows = ans.configurations.iter().any(|x| x.windows.is_some());
     if has_windows {
-        h.push_str("<th>windows</th><th>mean window [h]</th><th>mean window, Hs threshold [h]</th>");
+        h.push_str(
+            "<th>windows</th><th>mean window [h]</th><th>mean window, Hs threshold [h]</th>",
+        );
     }
     h.push_str("<th>limiting (share of the non-operable time)</th></tr>");
     for ca in &ans.configurations {
@@ -451,10 +514,17 @@ fn page(c: &Campaign, a: &Assembled, figs: &[(usize, Vec<(Figure, String)>)]) ->
     h.push_str("</table>");
 
     // figures
-    h.push_str("<h2 id=\"figures\">Figures</h2><p>PNG and SVG of each in <code>figures/</code>.</p>");
+    h.push_str(
+        "<h2 id=\"figures\">Figures</h2><p>PNG and SVG of each in <code>figures/</code>.</p>",
+    );
     for (_, fs) in figs {
         for (f, svg) in fs {
-            let _ = write!(h, "<div class=\"fig\" id=\"fig-{}\">{}</div>", esc(&f.stem), svg);
+            let _ = write!(
+                h,
+                "<div class=\"fig\" id=\"fig-{}\">{}</div>",
+                esc(&f.stem),
+                svg
+            );
         }
     }
 
@@ -486,22 +556,42 @@ fn page(c: &Campaign, a: &Assembled, figs: &[(usize, Vec<(Figure, String)>)]) ->
             h.push_str("</table>");
         };
         group_table(&mut h, "Per month", &ca.per_month);
-        group_table(&mut h, "Per heading (held in every sea state)", &ca.per_heading);
+        group_table(
+            &mut h,
+            "Per heading (held in every sea state)",
+            &ca.per_heading,
+        );
         group_table(&mut h, "Per direction sector (waves from)", &ca.per_sector);
         if let Some(w) = &ca.windows {
-            h.push_str("<h3>Persistence: P(window ≥ N h) by starting month</h3><table><tr><th>month</th>");
+            h.push_str(
+                "<h3>Persistence: P(window ≥ N h) by starting month</h3><table><tr><th>month</th>",
+            );
             for n in &w.hours {
-                let _ = write!(h, "<th>≥ {n} h</th><th>Hs ≤ {} m</th>", c.answers.hs_threshold);
+                let _ = write!(
+                    h,
+                    "<th>≥ {n} h</th><th>Hs ≤ {} m</th>",
+                    c.answers.hs_threshold
+                );
             }
             h.push_str("</tr><tr><td>all</td>");
             for (e, p) in w.overall.iter().zip(&w.overall_hs) {
-                let _ = write!(h, "<td class=\"n\">{}</td><td class=\"n\">{}</td>", est(e), pct(*p));
+                let _ = write!(
+                    h,
+                    "<td class=\"n\">{}</td><td class=\"n\">{}</td>",
+                    est(e),
+                    pct(*p)
+                );
             }
             h.push_str("</tr>");
             for (m, es, ps) in &w.per_month {
                 let _ = write!(h, "<tr><td>{}</td>", crate::time::MONTHS[*m as usize - 1]);
                 for (e, p) in es.iter().zip(ps) {
-                    let _ = write!(h, "<td class=\"n\">{}</td><td class=\"n\">{}</td>", est(e), pct(*p));
+                    let _ = write!(
+                        h,
+                        "<td class=\"n\">{}</td><td class=\"n\">{}</td>",
+                        est(e),
+                        pct(*p)
+                    );
                 }
                 h.push_str("</tr>");
             }
@@ -509,7 +599,11 @@ fn page(c: &Campaign, a: &Assembled, figs: &[(usize, Vec<(Figure, String)>)]) ->
         }
         if !ca.go_no_go.is_empty() {
             let all = c.sea.kind == SeaKind::Forecast;
-            let shown = if all { ca.go_no_go.len() } else { ca.go_no_go.len().min(MAX_GO_ROWS_SERIES) };
+            let shown = if all {
+                ca.go_no_go.len()
+            } else {
+                ca.go_no_go.len().min(MAX_GO_ROWS_SERIES)
+            };
             let _ = write!(
                 h,
                 "<h3>Go / no-go{}</h3><table><tr><th>time (UTC)</th><th>Hs [m]</th><th>Tp [s]</th><th>from [deg]</th><th>heading [deg]</th><th>seeds passing</th><th>go</th><th>limiting</th><th>Hs ≤ {} m</th></tr>",
@@ -558,9 +652,22 @@ fn page(c: &Campaign, a: &Assembled, figs: &[(usize, Vec<(Figure, String)>)]) ->
     // runs
     let t = &a.table;
     let shown_cols: Vec<&str> = [
-        "run_id", "cell_id", "configuration", "heading_id", "seed", "hs_m", "tp_s", "heading_deg", "status",
-        "operable", "limiting_criterion", "utilisation", "window.tip_error_max_m",
-        "window.tip_acceleration_utilisation", "window.alarm_time_s", "window.power_peak_total_kw",
+        "run_id",
+        "cell_id",
+        "configuration",
+        "heading_id",
+        "seed",
+        "hs_m",
+        "tp_s",
+        "heading_deg",
+        "status",
+        "operable",
+        "limiting_criterion",
+        "utilisation",
+        "window.tip_error_max_m",
+        "window.tip_acceleration_utilisation",
+        "window.alarm_time_s",
+        "window.power_peak_total_kw",
         "tip_error_rms_m",
     ]
     .into_iter()
@@ -617,25 +724,102 @@ fn page(c: &Campaign, a: &Assembled, figs: &[(usize, Vec<(Figure, String)>)]) ->
     h.push_str("</table><h3>Operation</h3><table>");
     let heading = match &op.heading {
         Heading::Fixed(v) => format!("fixed vessel heading {v}° (clockwise from north)"),
-        Heading::Relative(v) => format!("relative heading β = {v}° (direction of travel in vessel axes; 180° head seas)"),
+        Heading::Relative(v) => format!(
+            "relative heading β = {v}° (direction of travel in vessel axes; 180° head seas)"
+        ),
         Heading::Best(v) => format!("best of β = {v:?}°"),
     };
     let rows: Vec<(&str, String)> = vec![
-        ("base scenario", op.scenario_file.as_ref().map(|p| p.display().to_string()).unwrap_or_else(|| "built in (DEFAULT_BASE_SCENARIO)".into())),
+        (
+            "base scenario",
+            op.scenario_file
+                .as_ref()
+                .map(|p| p.display().to_string())
+                .unwrap_or_else(|| "built in (DEFAULT_BASE_SCENARIO)".into()),
+        ),
         ("RAOs", op.rao.clone()),
         ("mode", if op.chm { "CHM".into() } else { "PTM".into() }),
         ("duration per sea state", format!("{} s", op.duration)),
-        ("criteria evaluated from", format!("{} s (AMC lock at {} s)", op.evaluate_from, op.amc_on_time)),
+        (
+            "criteria evaluated from",
+            format!("{} s (AMC lock at {} s)", op.evaluate_from, op.amc_on_time),
+        ),
         ("seeds", format!("{} (from {})", op.seeds, op.first_seed)),
         ("heading", heading),
-        ("configurations", op.configurations.iter().map(|k| format!("{}: slew {:.1}°, luff {:.1}°, stroke {} m", k.name, k.slew.to_degrees(), k.luff.to_degrees(), k.stroke)).collect::<Vec<_>>().join("; ")),
-        ("allowable tip accelerations (App. A table 10)", format!("{:?} m/s²", op.tip_acceleration_allowable)),
-        ("spectrum", format!("{}{}", c.sea.family.name(), c.sea.gamma.map(|g| format!(", γ = {g}")).unwrap_or_else(|| ", γ from DNV-RP-C205".into()))),
-        ("spreading", format!("{} {}", c.sea.spreading.kind, c.sea.spreading.exponent.map(|e| e.to_string()).unwrap_or_default())),
-        ("data", format!("{} (digest {})", c.sea.source, c.sea.digest)),
-        ("classes", if c.sea.kind == SeaKind::Scatter { "as in the diagram".into() } else { format!("Hs {} m × Tp {} s, interval {} h", c.sea.hs_bin, c.sea.tp_bin, c.sea.interval.unwrap_or(f64::NAN) / 3600.0) }),
-        ("simulated up to", c.sea.hs_max.map(|m| format!("Hs {m} m")).unwrap_or_else(|| "all cells".into())),
-        ("tool", format!("gw-campaign {} (gangway-sim workspace)", env!("CARGO_PKG_VERSION"))),
+        (
+            "configurations",
+            op.configurations
+                .iter()
+                .map(|k| {
+                    format!(
+                        "{}: slew {:.1}°, luff {:.1}°, stroke {} m",
+                        k.name,
+                        k.slew.to_degrees(),
+                        k.luff.to_degrees(),
+                        k.stroke
+                    )
+                })
+                .collect::<Vec<_>>()
+                .join("; "),
+        ),
+        (
+            "allowable tip accelerations (App. A table 10)",
+            format!("{:?} m/s²", op.tip_acceleration_allowable),
+        ),
+        (
+            "spectrum",
+            format!(
+                "{}{}",
+                c.sea.family.name(),
+                c.sea
+                    .gamma
+                    .map(|g| format!(", γ = {g}"))
+                    .unwrap_or_else(|| ", γ from DNV-RP-C205".into())
+            ),
+        ),
+        (
+            "spreading",
+            format!(
+                "{} {}",
+                c.sea.spreading.kind,
+                c.sea
+                    .spreading
+                    .exponent
+                    .map(|e| e.to_string())
+                    .unwrap_or_default()
+            ),
+        ),
+        (
+            "data",
+            format!("{} (digest {})", c.sea.source, c.sea.digest),
+        ),
+        (
+            "classes",
+            if c.sea.kind == SeaKind::Scatter {
+                "as in the diagram".into()
+            } else {
+                format!(
+                    "Hs {} m × Tp {} s, interval {} h",
+                    c.sea.hs_bin,
+                    c.sea.tp_bin,
+                    c.sea.interval.unwrap_or(f64::NAN) / 3600.0
+                )
+            },
+        ),
+        (
+            "simulated up to",
+            c.sea
+                .hs_max
+                .map(|m| format!("Hs {m} m"))
+                .unwrap_or_else(|| "all cells".into()),
+        ),
+        (
+            "tool",
+            format!(
+                "gw-campaign {} (gangway-sim workspace)",
+                env!("CARGO_PKG_VERSION")
+            ),
+        ),
     ];
     for (k, v) in rows {
         let _ = write!(h, "<tr><td>{}</td><td>{}</td></tr>", esc(k), esc(&v));

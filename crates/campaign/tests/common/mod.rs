@@ -16,7 +16,12 @@ pub fn write_files(dir: &Path, files: &[(&str, &str)]) -> PathBuf {
 }
 
 /// Loads a campaign from text (with its data files) in a fresh temporary directory.
-pub fn campaign(files: &[(&str, &str)]) -> (tempfile::TempDir, Result<Campaign, gw_campaign::CampaignError>) {
+pub fn campaign(
+    files: &[(&str, &str)],
+) -> (
+    tempfile::TempDir,
+    Result<Campaign, gw_campaign::CampaignError>,
+) {
     let dir = tempfile::tempdir().unwrap();
     let p = write_files(dir.path(), files);
     let c = Campaign::load(&p);
@@ -40,4 +45,5 @@ pub fn row(spec: &RunSpec, metrics: &[(&str, f64)]) -> RunRow {
 }
 
 /// A tiny scatter diagram (Hs 1, 2, 3 m; Tp 7, 8, 9 s; 50/30/20 occurrences).
-pub const TINY_SCATTER: &str = "# three classes\nhs [m],tp [s],occurrences\n1.0,7,50\n2.0,8,30\n3.0,9,20\n";
+pub const TINY_SCATTER: &str =
+    "# three classes\nhs [m],tp [s],occurrences\n1.0,7,50\n2.0,8,30\n3.0,9,20\n";

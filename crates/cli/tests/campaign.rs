@@ -1,0 +1,287 @@
+//! `gangway campaign`: a campaign killed with SIGKILL and run again finishes only what is
+//! missing and writes the same table as an uninterrupted run (on another thread count); a
+//! cell's result equals a single `gangway run` of the same sea state and seed; bad input is
+//! refused before any run starts; a dry run only counts and estimates.
+
+use std::path::Path;
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+fn gangway() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_gangway"))
+}
+
+const DIAGRAM: &str =
+    "hs [m],tp [s],occurrences\n0.5,6,10\n1.0,7,20\n1.5,8,30\n2.0,9,25\n2.5,10,15\n";
+
+fn campaign_text(duration_s: f64, seeds: u32) -> String {
+    format!(
+        "[campaign]\nname = \"cli test\"\n[sea]\nkind = \"scatter\"\nfile = \"d.csv\"\nspreading = \"cos2s\"\nspreading_exponent = 10\n\
+[operation]\nduration = {{ value = {duration_s}, unit = \"s\" }}\nseeds = {seeds}\n\
+[operation.heading]\nstrategy = \"relative\"\nrelative = {{ value = 150, unit = \"deg\" }}\n\
+[criteria]\ntip_error_max = {{ value = 0.3, unit = \"m\" }}\ntip_acceleration_z_max = {{ value = 1.284, unit = \"m/s2\" }}\nresponses = 0\n\
+[answers]\nhs_threshold = {{ value = 2.0, unit = \"m\" }}\n"
+    )
+}
+
+fn stored(dir: &Path) -> usize {
+    std::fs::read_dir(dir.join("runs"))
+        .map(|d| {
+            d.filter_map(Result::ok)
+                .filter(|e| e.path().extension().is_some_and(|x| x == "json"))
+                .count()
+        })
+        .unwrap_or(0)
+}
+
+fn outputs(dir: &Path) -> Vec<(String, Vec<u8>)> {
+    ["results.csv", "results.parquet", "answers.json"]
+        .iter()
+        .map(|f| (f.to_string(), std::fs::read(dir.join(f)).unwrap()))
+        .collect()
+}
+
+#[test]
+fn kill_9_mid_campaign_then_rerun_gives_the_identical_table() {
+    let d = tempfile::tempdir().unwrap();
+    std::fs::write(d.path().join("c.toml"), campaign_text(40.0, 2)).unwrap();
+    std::fs::write(d.path().join("d.csv"), DIAGRAM).unwrap();
+    let total = 10;
+    // the reference: uninterrupted, two threads
+    let st = gangway()
+        .current_dir(d.path())
+        .args(["campaign", "c.toml", "--out", "ref", "--jobs", "2", "-q"])
+        .status()
+        .unwrap();
+    assert!(st.success());
+    assert_eq!(stored(&d.path().join("ref")), total);
+    // interrupted: one thread, SIGKILL once some runs are stored
+    let cut = d.path().join("cut");
+    let mut child = gangway()
+        .current_dir(d.path())
+        .args(["campaign", "c.toml", "--out", "cut", "--jobs", "1", "-q"])
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let t0 = Instant::now();
+    while stored(&cut) < 3 && t0.elapsed() < Duration::from_secs(300) {
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    child.kill().unwrap(); // SIGKILL on Unix: no clean-up of any kind
+    child.wait().unwrap();
+    let done = stored(&cut);
+    assert!(
+        (1..total).contains(&done),
+        "the kill came too late or too early: {done} of {total} runs stored"
+    );
+    assert!(!cut.join("results.csv").exists());
+    // the rerun runs only what is missing
+    let out = gangway()
+        .current_dir(d.path())
+        .args(["campaign", "c.toml", "--out", "cut", "--jobs", "2"])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.contains(&format!("{done} stored, {} to do", total - done)),
+        "{text}"
+    );
+    for ((n, a), (_, b)) in outputs(&d.path().join("ref")).iter().zip(outputs(&cut)) {
+        assert!(
+            *a == b,
+            "{n} differs between the uninterrupted and the killed-and-rerun campaign"
+        );
+    }
+}
+
+/// Numbers of a summary JSON, flattened as `a.b.c` (arrays of numbers as `a[i]`, other arrays
+/// as `a.count`; the `column` names of statistics left out).
+fn flatten(prefix: &str, v: &serde_json::Value, out: &mut Vec<(String, Option<f64>)>) {
+    use serde_json::Value;
+    let k = |s: &str| {
+        if prefix.is_empty() {
+            s.to_string()
+        } else {
+            format!("{prefix}.{s}")
+        }
+    };
+    match v {
+        Value::Object(m) => {
+            for (a, b) in m {
+                if a != "column" {
+                    flatten(&k(a), b, out);
+                }
+            }
+        }
+        Value::Array(a) if !a.is_empty() && a.iter().all(Value::is_number) => {
+            for (i, x) in a.iter().enumerate() {
+                out.push((format!("{prefix}[{i}]"), x.as_f64()));
+            }
+        }
+        Value::Array(a) => out.push((format!("{prefix}.count"), Some(a.len() as f64))),
+        Value::Number(n) => out.push((prefix.to_string(), n.as_f64())),
+        Value::Null => out.push((prefix.to_string(), None)),
+        Value::Bool(b) => out.push((prefix.to_string(), Some(f64::from(u8::from(*b))))),
+        Value::String(_) => {}
+    }
+}
+
+#[test]
+fn a_cells_result_equals_a_single_gangway_run() {
+    let d = tempfile::tempdir().unwrap();
+    std::fs::write(
+        d.path().join("d.csv"),
+        "hs [m],tp [s],occurrences\n2.0,8,1\n",
+    )
+    .unwrap();
+    let c = campaign_text(40.0, 1).replace("seeds = 1", "seeds = 1\nfirst_seed = 5");
+    std::fs::write(d.path().join("c.toml"), c).unwrap();
+    let st = gangway()
+        .current_dir(d.path())
+        .args(["campaign", "c.toml", "--out", "camp", "-q"])
+        .status()
+        .unwrap();
+    assert!(st.success());
+    // the same sea state and seed as a scenario written by hand: the campaign's default base
+    // scenario (the sample SOV, MRU 5, lock at 10 s, 0.02 s log) with this [sea_state]
+    let scenario = r#"
+[scenario]
+name = "by hand"
+mode = "offshore"
+duration = { value = 40, unit = "s" }
+gangway_mode = "ptm"
+
+[start]
+slew_angle = { value = 90, unit = "deg" }
+luffing_angle = { value = 0, unit = "deg" }
+stroke = { value = 5, unit = "m" }
+
+[sea_state]
+hs = { value = 2.0, unit = "m" }
+tp = { value = 8, unit = "s" }
+spectrum = "jonswap"
+heading = { value = 150, unit = "deg" }
+spreading = "cos2s"
+spreading_exponent = 10
+seed = 5
+rao = "sample_sov"
+
+[mru]
+model = "kongsberg_mru5"
+output_interval = { value = 10, unit = "ms" }
+latency = { value = 5, unit = "ms" }
+seed = 7
+
+[controller]
+amc_on_time = { value = 10, unit = "s" }
+
+[output]
+log_interval = { value = 0.02, unit = "s" }
+"#;
+    std::fs::write(d.path().join("s.toml"), scenario).unwrap();
+    let st = gangway()
+        .current_dir(d.path())
+        .args(["run", "s.toml", "--out", "single", "--no-plots", "-q"])
+        .status()
+        .unwrap();
+    assert!(st.success());
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(d.path().join("single/summary.json")).unwrap())
+            .unwrap();
+    let mut want = Vec::new();
+    flatten("", &summary, &mut want);
+    let csv = std::fs::read_to_string(d.path().join("camp/results.csv")).unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let row: Vec<&str> = lines.next().unwrap().split(',').collect();
+    assert!(lines.next().is_none(), "one run");
+    let get = |k: &str| header.iter().position(|h| *h == k).map(|i| row[i]);
+    assert_eq!(get("seed"), Some("5"));
+    let mut compared = 0;
+    for (k, v) in &want {
+        if k == "wall_time_s" || k == "realtime_factor" {
+            continue; // the CLI's clock, not a result
+        }
+        let cell = get(k).unwrap_or_else(|| panic!("the campaign table has no column {k}"));
+        let got = (!cell.is_empty()).then(|| cell.parse::<f64>().unwrap());
+        assert_eq!(got, *v, "{k}: campaign {cell}, gangway run {v:?}");
+        compared += 1;
+    }
+    assert!(compared > 150, "only {compared} numbers compared");
+}
+
+#[test]
+fn bad_campaign_input_is_refused_before_any_run() {
+    let d = tempfile::tempdir().unwrap();
+    std::fs::write(d.path().join("d.csv"), DIAGRAM).unwrap();
+    let c = campaign_text(40.0, 2).replace("responses = 0", "responses = 0\ngangway_wobble = 3");
+    std::fs::write(d.path().join("c.toml"), c).unwrap();
+    let out = gangway()
+        .current_dir(d.path())
+        .args(["campaign", "c.toml", "--out", "o"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("c.toml:18: criteria.gangway_wobble: unknown criterion"),
+        "{err}"
+    );
+    assert!(!d.path().join("o").exists(), "something was written");
+    // a series with a gap: refused at its line
+    let series =
+        "time,hs [m],tp [s]\n1995-01-01T00:00Z,1,7\n1995-01-01T01:00Z,1,7\n1995-01-01T03:00Z,1,7\n";
+    std::fs::write(d.path().join("s.csv"), series).unwrap();
+    let c = campaign_text(40.0, 2).replace(
+        "kind = \"scatter\"\nfile = \"d.csv\"",
+        "kind = \"series\"\nfile = \"s.csv\"",
+    );
+    std::fs::write(d.path().join("c.toml"), c).unwrap();
+    let out = gangway()
+        .current_dir(d.path())
+        .args(["campaign", "c.toml", "--out", "o"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("s.csv:4: time: a gap of 2 h after line 3"),
+        "{err}"
+    );
+    assert!(!d.path().join("o").exists());
+}
+
+#[test]
+fn dry_run_counts_and_estimates_and_runs_nothing() {
+    let d = tempfile::tempdir().unwrap();
+    std::fs::write(d.path().join("c.toml"), campaign_text(600.0, 3)).unwrap();
+    std::fs::write(d.path().join("d.csv"), DIAGRAM).unwrap();
+    let out = gangway()
+        .current_dir(d.path())
+        .args([
+            "campaign",
+            "c.toml",
+            "--out",
+            "o",
+            "--dry-run",
+            "--jobs",
+            "2",
+        ])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("5 cells (5 simulated) × 1 configuration(s) × 1 heading(s) × 3 seed(s) = 15 runs of 600 s"), "{text}");
+    assert!(text.contains("15 to do (2.5 h simulated)"), "{text}");
+    assert!(
+        text.contains("estimated wall time") && text.contains("on 2 worker(s)"),
+        "{text}"
+    );
+    assert!(!d.path().join("o").exists(), "a dry run wrote something");
+}
