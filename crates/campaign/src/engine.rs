@@ -301,7 +301,7 @@ pub fn write_outputs(
             "duration_s": c.operation.duration,
             "evaluate_from_s": c.operation.evaluate_from,
             "seeds": c.operation.seeds,
-            "first_seed": c.operation.first_seed,
+            "seed": c.operation.seed,
             "heading": c.operation.heading,
             "configurations": c.operation.configurations,
         },

@@ -101,7 +101,7 @@ pub struct RunSpec {
     pub duration_s: f64,
     /// Start of the evaluation window of the criteria [s].
     pub evaluate_from_s: f64,
-    /// Seed of the wave phases.
+    /// Seed of the wave phases ([`wave_seed`]).
     pub seed: u64,
     /// Allowable tip accelerations (App. A table 10) [m/s²].
     pub tip_acceleration_allowable: [f64; 3],
@@ -241,6 +241,25 @@ fn run_sea(c: &Campaign, cell: &Cell, h: f64) -> RunSea {
     }
 }
 
+/// The wave seed of seed id `k` in `cell`: FNV-1a 64 of the campaign seed, `k` and the cell's
+/// sea state (its values' bits), the top 53 bits (seeds travel through scenario files as
+/// numbers, exact below 2⁵³). Different cells get independent wave realisations, so the seed
+/// replicates of a campaign are independent samples (with one seed number for every cell the
+/// equal-area phase draws of similar spectra coincide, and a whole replicate is lucky or not);
+/// the headings and configurations of a cell share its seeds (common random numbers: comparing
+/// them is not blurred by different waves).
+pub fn wave_seed(campaign_seed: u64, k: usize, cell: &Cell) -> u64 {
+    let s = format!(
+        "{campaign_seed}/{k}/{:x}/{:x}/{:?}/{:?}/{:?}",
+        cell.hs.to_bits(),
+        cell.tp.to_bits(),
+        cell.tz.map(f64::to_bits),
+        cell.sector,
+        cell.swell.map(|w| (w.hs.to_bits(), w.tp.to_bits(), w.offset.to_bits()))
+    );
+    fnv1a(s.as_bytes()) >> 11
+}
+
 /// The content key of a run with scenario text `placeholder_text` (RAO path left out).
 fn key_of(op: &Operation, placeholder_text: &str) -> String {
     let s = format!(
@@ -265,7 +284,7 @@ pub fn expand(c: &Campaign) -> Vec<RunSpec> {
             for (hi, &h) in cands.iter().enumerate() {
                 let sea = run_sea(c, cell, h);
                 for si in 0..op.seeds {
-                    let seed = op.first_seed + si as u64;
+                    let seed = wave_seed(op.seed, si, cell);
                     let run_id = out.len();
                     let name = format!(
                         "{} cell {} {} heading {} seed {}",

@@ -116,5 +116,11 @@ fn stored_rows_read_back_bit_for_bit_and_specs_survive_json() {
     assert_eq!(ss["tp"]["value"].as_float(), Some(9.0));
     assert_eq!(ss["heading"]["value"].as_float(), Some(165.0));
     assert_eq!(ss["seed"].as_integer(), Some(spec.seed as i64));
-    assert_eq!(spec.seed, 2); // first seed 1, seed id 1
+    // the wave seed: campaign seed 1, seed id 1, the cell's sea state
+    assert_eq!(spec.seed, gw_campaign::spec::wave_seed(1, 1, &c.cells[1]));
+    assert!(spec.seed < 1 << 53);
+    // cells get different seeds; the seed ids of a cell differ
+    let specs = expand(&c);
+    assert_ne!(specs[0].seed, specs[2].seed);
+    assert_ne!(specs[0].seed, specs[1].seed);
 }

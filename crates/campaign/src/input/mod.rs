@@ -269,8 +269,9 @@ pub struct Operation {
     pub evaluate_from: f64,
     /// Seeds per cell.
     pub seeds: usize,
-    /// Seed of seed id 0 (seed id k uses first_seed + k).
-    pub first_seed: u64,
+    /// Campaign seed: mixed with each cell's sea state and the seed id into the runs' wave
+    /// seeds (`crate::spec::wave_seed`).
+    pub seed: u64,
     /// Heading strategy.
     pub heading: Heading,
     /// Configurations at connection.
@@ -722,7 +723,7 @@ fn operation(d: &Doc) -> Result<Operation, CampaignError> {
             .into());
     }
     let seeds = integer(d, "operation.seeds", 1.0)?.unwrap_or(1) as usize;
-    let first_seed = integer(d, "operation.first_seed", 0.0)?.unwrap_or(1);
+    let seed = integer(d, "operation.seed", 0.0)?.unwrap_or(1);
     let hk = "operation.heading";
     let heading = match d.str(&format!("{hk}.strategy"))?.as_str() {
         "fixed" => Heading::Fixed(crate::spec::deg(
@@ -793,7 +794,7 @@ fn operation(d: &Doc) -> Result<Operation, CampaignError> {
         duration,
         evaluate_from,
         seeds,
-        first_seed,
+        seed,
         heading,
         configurations,
         tip_acceleration_allowable: allowable,
