@@ -3,16 +3,25 @@
 //! ```text
 //! gangway quayside <TEST_ID> [--out DIR] [--amc on|off]   # thesis App. A tests, e.g. 13100
 //! gangway run <SCENARIO.toml> [--out DIR]                 # a scenario file
+//! gangway resume <STATE> [--out DIR]                      # continue a saved run
+//! gangway report <DIR>                                    # figures and report.html of a run
+//! gangway compare <DIR> <DIR>... [--out DIR]               # compare runs
+//! gangway compare --measured <LOG.csv> --test <ID>        # a run against a measured App. B log
 //! gangway scenario check <FILE>                           # validate a scenario or parameter file
 //! gangway tests                                           # list the quayside test ids
 //! gangway params                                          # print the built-in parameter file
+//! gangway fmu build [--scenario FILE] [--out FILE.fmu]     # the FMI 3.0 co-simulation FMU
 //! ```
 //!
 //! Exit codes: 0 success, 1 the simulation failed (numerical trouble, reported with time and
 //! signal), 2 bad input (file, key or line named) or output error.
 
+mod compare;
+mod fmu;
+mod outdir;
 mod campaign;
 mod run;
+mod testbench;
 
 use clap::{Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
@@ -62,14 +71,27 @@ struct RunOpts {
     /// File for --snapshot-at.
     #[arg(long, value_name = "FILE", requires = "snapshot_at")]
     snapshot_file: Option<PathBuf>,
+    /// Override a parameter of the gangway file, as in a scenario's [overrides]:
+    /// `--set mechanics.boom.mass=10000`, `--set 'hydraulics.luffing.elements[accumulator].precharge=140 bar'`
+    /// (repeatable; same checks as a file).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    set: Vec<String>,
+    /// Replace an --out directory that already holds a run (as a whole; the default
+    /// out/<name> folders are replaced without it).
+    #[arg(long)]
+    force: bool,
+    /// Write a log estimated above 4 GB.
+    #[arg(long)]
+    allow_large_output: bool,
 }
 
 #[derive(Subcommand)]
 enum Cmd {
     /// Run a quayside tracking-error test of thesis App. A by its PLC test id (e.g. 13100 =
-    /// luffing 100 % PTM, 11100 = telescoping 100 % PTM, 21050 = telescoping 50 % CHM).
+    /// luffing 100 % PTM, 11100 = telescoping 100 % PTM, 21050 = telescoping 50 % CHM,
+    /// 12100 = slewing, 14100 = heave; `gangway tests` lists them).
     Quayside {
-        /// Five-digit test id: mode (1 PTM, 2 CHM), actuator (1 telescoping, 2 slewing, 3 luffing), speed (025/050/075/100).
+        /// Five-digit test id: mode (1 personnel transfer PTM, 2 crane hook CHM), actuator (1 telescoping, 2 slewing, 3 luffing, 4 heave), speed (025/050/075/100 %).
         test_id: String,
         /// Active motion compensation on or off.
         #[arg(long, value_enum, default_value = "on")]
@@ -104,6 +126,51 @@ enum Cmd {
         /// No progress bar and no summary on the terminal.
         #[arg(long, short)]
         quiet: bool,
+        /// Replace an output directory that already holds a run (as a whole).
+        #[arg(long)]
+        force: bool,
+        /// Write a log estimated above 4 GB.
+        #[arg(long)]
+        allow_large_output: bool,
+    },
+    /// Render the figures and the HTML report of a run directory (again).
+    Report {
+        /// The run directory (with log.csv or log.parquet, meta.json, summary.json).
+        dir: PathBuf,
+        /// No message on the terminal.
+        #[arg(long, short)]
+        quiet: bool,
+    },
+    /// Compare runs (overlay figures, summary differences, validation metrics against the
+    /// first), or a run against a measured PLC log in the App. B format.
+    Compare {
+        /// Run directories; the first is the reference.
+        dirs: Vec<PathBuf>,
+        /// Output directory (default: out/compare).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// A measured PLC log (App. B columns): its vessel motion is replayed on the quayside
+        /// test given by --test and the simulation compared with it.
+        #[arg(long, value_name = "LOG", requires = "test", conflicts_with = "dirs")]
+        measured: Option<PathBuf>,
+        /// The quayside test whose configuration the measured log comes from.
+        #[arg(long, value_name = "TEST_ID", requires = "measured")]
+        test: Option<String>,
+        /// Parameter overrides of the simulation (with --measured).
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+        /// No message on the terminal.
+        #[arg(long, short)]
+        quiet: bool,
+    },
+    /// The real-time test bench: the App. A MRU driver, the virtual plant, their reference
+    /// clients, MRU telegrams (docs/testbench.md).
+    Testbench {
+        #[command(subcommand)]
+        cmd: testbench::Cmd,
+        /// No messages on the terminal.
+        #[arg(long, short, global = true)]
+        quiet: bool,
     },
     /// Scenario and parameter file tools.
     Scenario {
@@ -114,6 +181,11 @@ enum Cmd {
     Tests,
     /// Print the built-in gangway parameter file (a starting point for your own).
     Params,
+    /// FMI 3.0 co-simulation FMU (docs/fmu.md).
+    Fmu {
+        #[command(subcommand)]
+        cmd: fmu::FmuCmd,
+    },
     /// Run a campaign over a scatter diagram or a metocean series (docs/campaigns.md).
     Campaign(campaign::Args),
 }
@@ -129,15 +201,17 @@ enum ScenarioCmd {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    outdir::install_signal_cleanup();
     let res = match cli.cmd {
         Cmd::Quayside { test_id, amc, opts } => gw_scenario::quayside::scenario(&test_id)
             .map_err(run::Failure::Input)
             .and_then(|mut sc| {
                 sc.amc = matches!(amc, OnOff::On);
+                sc.overrides.extend(overrides(&opts.set)?);
                 let out = opts
                     .out
                     .clone()
-                    .unwrap_or_else(|| PathBuf::from("out").join(test_id.trim()));
+                    .unwrap_or_else(|| default_out(test_id.trim(), sc.amc));
                 run::execute(sc, &out, &options(&opts))
             }),
         Cmd::Run {
@@ -150,18 +224,61 @@ fn main() -> ExitCode {
                 if let Some(a) = amc {
                     sc.amc = matches!(a, OnOff::On);
                 }
+                sc.overrides.extend(overrides(&opts.set)?);
+                let stem = scenario
+                    .file_stem()
+                    .map(|s| s.to_string_lossy().into_owned())
+                    .unwrap_or_else(|| sc.name.clone());
                 let out = opts
                     .out
                     .clone()
-                    .unwrap_or_else(|| PathBuf::from("out").join(sanitize(&sc.name)));
+                    .unwrap_or_else(|| default_out(&stem, sc.amc));
                 run::execute(sc, &out, &options(&opts))
             }),
+        Cmd::Report { dir, quiet } => compare::report(&dir, quiet),
+        Cmd::Testbench { cmd, quiet } => testbench::execute(cmd, quiet),
+        Cmd::Compare {
+            dirs,
+            out,
+            measured,
+            test,
+            set,
+            quiet,
+        } => {
+            let out = out.unwrap_or_else(|| PathBuf::from("out").join("compare"));
+            match (measured, test) {
+                (Some(log), Some(test)) => overrides(&set).and_then(|o| {
+                    compare::measured(
+                        &log,
+                        &test,
+                        &out,
+                        &run::Options {
+                            parquet: None,
+                            plots: true,
+                            quiet,
+                            snapshot: None,
+                            // `simulated/` belongs to the comparison: a new comparison
+                            // replaces it (as a whole)
+                            force: true,
+                            allow_large_output: false,
+                        },
+                        o,
+                    )
+                }),
+                _ if dirs.len() >= 2 => compare::compare(&dirs, &out, quiet),
+                _ => Err(run::Failure::Usage(
+                    "compare needs two or more run directories, or --measured LOG --test ID".into(),
+                )),
+            }
+        }
         Cmd::Resume {
             file,
             out,
             format,
             no_plots,
             quiet,
+            force,
+            allow_large_output,
         } => run::resume(
             &file,
             out.as_deref(),
@@ -170,6 +287,8 @@ fn main() -> ExitCode {
                 plots: !no_plots,
                 quiet,
                 snapshot: None,
+                force: force || out.is_none(),
+                allow_large_output,
             },
         ),
         Cmd::Scenario {
@@ -189,6 +308,7 @@ fn main() -> ExitCode {
             run::say("(crane hook mode tests carry a 1000 kg hook load, heave tests 500 kg)");
             Ok(())
         }
+        Cmd::Fmu { cmd } => fmu::run(cmd),
         Cmd::Params => {
             run::say(gw_scenario::BUILTIN_PARAMS.trim_end_matches('\n'));
             Ok(())
@@ -205,6 +325,10 @@ fn main() -> ExitCode {
             eprintln!("error: {e}");
             ExitCode::from(2)
         }
+        Err(run::Failure::Usage(e)) => {
+            eprintln!("error: {e}");
+            ExitCode::from(2)
+        }
         Err(run::Failure::Simulation(e)) => {
             eprintln!("simulation failed: {e}");
             ExitCode::from(1)
@@ -218,23 +342,45 @@ fn options(o: &RunOpts) -> run::Options {
         plots: !o.no_plots,
         quiet: o.quiet,
         snapshot: o.snapshot_at.zip(o.snapshot_file.clone()),
+        // the default out/<name> folder is the tool's own: a rerun replaces it as a whole;
+        // a folder the user names is replaced only with --force
+        force: o.force || o.out.is_none(),
+        allow_large_output: o.allow_large_output,
     }
 }
 
-pub(crate) fn sanitize(name: &str) -> String {
-    let s: String = name
-        .chars()
-        .map(|c| {
-            if c.is_ascii_alphanumeric() || c == '-' || c == '_' {
-                c
-            } else {
-                '_'
-            }
+/// `--set` assignments as parameter overrides.
+fn overrides(set: &[String]) -> Result<Vec<gw_scenario::scenario::Override>, run::Failure> {
+    set.iter()
+        .map(|a| {
+            gw_scenario::scenario::Override::from_assignment(a)
+                .map_err(|e| run::Failure::Input(e.into()))
         })
-        .collect();
+        .collect()
+}
+
+/// The default output directory of a run called `name`: `out/<name>`, `out/<name>_amc_off`
+/// without motion compensation.
+fn default_out(name: &str, amc: bool) -> PathBuf {
+    let base = sanitize(name);
+    PathBuf::from("out").join(if amc { base } else { format!("{base}_amc_off") })
+}
+
+/// A file-system-friendly name: letters, digits, `-` and `.` kept, runs of anything else one
+/// `_`, no leading or trailing `_`.
+pub(crate) fn sanitize(name: &str) -> String {
+    let mut s = String::new();
+    for c in name.chars() {
+        if c.is_ascii_alphanumeric() || c == '-' || c == '.' {
+            s.push(c);
+        } else if !s.ends_with('_') {
+            s.push('_');
+        }
+    }
+    let s = s.trim_matches('_');
     if s.is_empty() {
         "run".into()
     } else {
-        s
+        s.to_string()
     }
 }

@@ -2,6 +2,7 @@
 //! to write. Read from a TOML file (`docs/scenario-format.md`) or built by the quayside test
 //! catalogue, then compiled together with the gangway's parameter file into a core `Model`.
 
+mod bounds;
 mod compile;
 mod controller;
 mod loads;
@@ -10,6 +11,7 @@ mod mru;
 mod output;
 mod sea_state;
 
+pub use bounds::*;
 pub use compile::compile;
 
 use crate::doc::{Doc, FileError, Node};
@@ -55,6 +57,54 @@ pub struct Override {
     pub value: Node,
     /// Line of the override in the scenario file (0 when not from a file).
     pub line: usize,
+    /// Where it was given when not in the scenario file (e.g. `command line --set`).
+    pub source: Option<String>,
+}
+
+impl Override {
+    /// An override given on the command line as `key=value`: the value in TOML syntax (`10`,
+    /// `"skydrol5"`, `{ value = 140, unit = "bar" }`), or a number followed by a unit
+    /// (`140 bar`, `9.8kg`) for a `{ value, unit }` parameter.
+    pub fn from_assignment(text: &str) -> Result<Override, FileError> {
+        let source = format!("command line --set {text}");
+        let bad = |message: String| FileError {
+            file: source.clone(),
+            line: 0,
+            key: text.split('=').next().unwrap_or("").trim().to_string(),
+            message,
+        };
+        let Some((key, value)) = text.split_once('=') else {
+            return Err(bad("expected key=value".into()));
+        };
+        let (key, value) = (key.trim(), value.trim());
+        if key.is_empty() || value.is_empty() {
+            return Err(bad("expected key=value with a key and a value".into()));
+        }
+        let toml_value = |v: &str| -> Option<Node> {
+            let d = Doc::parse(&format!("v = {v}\n"), &source, std::path::Path::new(".")).ok()?;
+            d.find("v").cloned()
+        };
+        let node = toml_value(value).or_else(|| {
+            // `140 bar`, `140bar`: a number and a unit
+            let split = value
+                .find(|c: char| !(c.is_ascii_digit() || "+-.eE".contains(c)))
+                .filter(|&i| i > 0)?;
+            let (num, unit) = (value[..split].trim(), value[split..].trim());
+            num.parse::<f64>().ok()?;
+            toml_value(&format!("{{ value = {num}, unit = \"{unit}\" }}"))
+        });
+        let node = node.ok_or_else(|| {
+            bad(format!(
+                "cannot read the value `{value}`: expected a TOML value (10, \"name\", {{ value = 140, unit = \"bar\" }}) or a number with a unit (140 bar)"
+            ))
+        })?;
+        Ok(Override {
+            key: key.to_string(),
+            value: node,
+            line: 0,
+            source: Some(source),
+        })
+    }
 }
 
 /// A validated scenario (SI).
@@ -113,9 +163,10 @@ impl Scenario {
             ParamsSource::File(p) => Doc::read(p)?,
         };
         for o in &self.overrides {
-            d.set_from(&o.key, o.value.clone(), &self.origin, o.line)
+            let file = o.source.as_deref().unwrap_or(&self.origin);
+            d.set_from(&o.key, o.value.clone(), file, o.line)
                 .map_err(|m| FileError {
-                    file: self.origin.clone(),
+                    file: file.to_string(),
                     line: o.line,
                     key: o.key.clone(),
                     message: format!("{m} (an override must name an existing parameter)"),
@@ -133,12 +184,32 @@ impl Scenario {
         let scan = gw.controller.scan_time;
         let n = (scan / self.dt).round();
         if n < 1.0 || (n * self.dt - scan).abs() > 1e-9 * scan.max(1.0) {
+            let scan_overridden = self
+                .overrides
+                .iter()
+                .any(|o| o.key == "controller.scan_time");
+            let step_line = self.lines.iter().find(|(k, _)| k == "simulation.step");
+            if let (Some((_, line)), false) = (step_line, scan_overridden) {
+                // the user chose the step: blame it, at its line in the scenario
+                return Err(FileError {
+                    file: self.origin.clone(),
+                    line: *line,
+                    key: "simulation.step".into(),
+                    message: format!(
+                        "{} s does not divide the PLC scan time {} s of the parameter file (controller.scan_time): the scan must be a whole number of steps",
+                        crate::doc::num(self.dt),
+                        crate::doc::num(scan)
+                    ),
+                }
+                .into());
+            }
             return Err(d
                 .err(
                     "controller.scan_time",
                     format!(
-                        "{scan} s is not an integer multiple of the simulation step {} s",
-                        self.dt
+                        "{} s is not an integer multiple of the simulation step {} s",
+                        crate::doc::num(scan),
+                        crate::doc::num(self.dt)
                     ),
                 )
                 .into());
@@ -160,6 +231,77 @@ impl Scenario {
         }
         e
     }
+}
+
+/// Checks that the file `path` named at `key` is a regular file (not a named pipe, device,
+/// directory, dangling or looping link): the error names the key, the file and the reason.
+pub(crate) fn input_file(
+    d: &Doc,
+    key: &str,
+    path: &std::path::Path,
+    what: &str,
+) -> Result<(), Error> {
+    gw_sea::input::check_regular(path).map(|_| ()).map_err(|e| {
+        let why = match &e {
+            gw_sea::input::InputError::Io(io) if io.kind() == std::io::ErrorKind::NotFound => {
+                "does not exist".to_string()
+            }
+            other => other.to_string(),
+        };
+        d.err(key, format!("{what} `{}` {why}", path.display()))
+            .into()
+    })
+}
+
+/// A point of 3 lengths at `key`, each within ±[`COORDINATE_MAX`].
+pub(crate) fn point(d: &Doc, key: &str) -> Result<[f64; 3], Error> {
+    let v = d.vec(key, Dim::Length, 3)?;
+    if v.iter().any(|x| x.abs() > COORDINATE_MAX) {
+        return Err(d
+            .err(
+                key,
+                format!("coordinates must lie within ±{COORDINATE_MAX} m, got {v:?}"),
+            )
+            .into());
+    }
+    Ok([v[0], v[1], v[2]])
+}
+
+/// A seed at `key` (default 0): an integer in 0 … [`SEED_MAX`].
+pub(crate) fn seed(d: &Doc, key: &str) -> Result<u64, Error> {
+    let s = d.num_or(key, Dim::Dimensionless, 0.0)?;
+    if !(0.0..=SEED_MAX).contains(&s) || s.fract() != 0.0 {
+        return Err(d
+            .err(
+                key,
+                format!(
+                    "expected an integer in 0 … 2^53, got {}",
+                    crate::doc::num(s)
+                ),
+            )
+            .into());
+    }
+    Ok(s as u64)
+}
+
+/// A required number at `key` in (0, `max`] SI.
+pub(crate) fn positive_upto(d: &Doc, key: &str, dim: Dim, max: f64) -> Result<f64, Error> {
+    let v = d.pos(key, dim)?;
+    if v > max {
+        return Err(d
+            .err(
+                key,
+                format!(
+                    "{} {} is out of range: expected (0, {}] {}",
+                    crate::doc::num(v),
+                    dim.si(),
+                    crate::doc::num(max),
+                    dim.si()
+                ),
+            )
+            .into());
+    }
+    Ok(v)
 }
 
 const DOFS: [&str; 6] = ["surge", "sway", "heave", "roll", "pitch", "yaw"];
@@ -240,14 +382,7 @@ pub fn from_doc(d: &Doc) -> Result<Scenario, Error> {
         None | Some("builtin") => ParamsSource::Builtin,
         Some(p) => {
             let path = d.dir.join(p);
-            if !path.exists() {
-                return Err(d
-                    .err(
-                        "scenario.gangway",
-                        format!("parameter file `{}` does not exist", path.display()),
-                    )
-                    .into());
-            }
+            input_file(d, "scenario.gangway", &path, "parameter file")?;
             ParamsSource::File(path)
         }
     };
@@ -258,25 +393,38 @@ pub fn from_doc(d: &Doc) -> Result<Scenario, Error> {
             return Err(d
                 .err(
                     "scenario.mode",
-                    format!("expected \"quayside\" or \"offshore\", got \"{other}\""),
+                    format!(
+                        "expected \"quayside\" or \"offshore\", got \"{}\"",
+                        crate::doc::shown(other)
+                    ),
                 )
                 .into())
         }
     };
     let duration = d.pos("scenario.duration", Dim::Time)?;
-    let dt = d.num_or("simulation.step", Dim::Time, 1e-3)?;
-    if !(dt > 0.0 && dt <= 0.01) {
-        return Err(d.err("simulation.step", "must lie in (0, 10 ms]").into());
+    if duration > DURATION_MAX {
+        return Err(d
+            .err(
+                "scenario.duration",
+                format!(
+                    "{} s is longer than the longest accepted run, {DURATION_MAX} s (one week)",
+                    crate::doc::num(duration)
+                ),
+            )
+            .into());
     }
-    let settle_time = if d.has("simulation.settle_time") {
-        d.nonneg("simulation.settle_time", Dim::Time)?
-    } else {
-        2.0
-    };
+    let dt = d.num_in_or("simulation.step", Dim::Time, 1e-3, STEP_MIN, STEP_MAX)?;
+    let settle_time = d.num_in_or("simulation.settle_time", Dim::Time, 2.0, 0.0, SETTLE_MAX)?;
     let start = Initial {
-        slew: d.num_or("start.slew_angle", Dim::Angle, std::f64::consts::FRAC_PI_2)?,
-        luff: d.num_or("start.luffing_angle", Dim::Angle, 0.0)?,
-        stroke: d.num_or("start.stroke", Dim::Length, 5.0)?,
+        slew: d.num_in_or(
+            "start.slew_angle",
+            Dim::Angle,
+            std::f64::consts::FRAC_PI_2,
+            -SLEW_MAX,
+            SLEW_MAX,
+        )?,
+        luff: d.num_in_or("start.luffing_angle", Dim::Angle, 0.0, -LUFF_MAX, LUFF_MAX)?,
+        stroke: d.num_in_or("start.stroke", Dim::Length, 5.0, 0.0, COORDINATE_MAX)?,
     };
     let (mut excitation, mut motion_point) = motion::motion(d, duration)?;
     let mut mode = mode;
@@ -313,7 +461,10 @@ pub fn from_doc(d: &Doc) -> Result<Scenario, Error> {
             return Err(d
                 .err(
                     "scenario.gangway_mode",
-                    format!("expected \"ptm\" or \"chm\", got \"{o}\""),
+                    format!(
+                        "expected \"ptm\" or \"chm\", got \"{}\"",
+                        crate::doc::shown(o)
+                    ),
                 )
                 .into())
         }
