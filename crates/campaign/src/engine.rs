@@ -104,6 +104,22 @@ pub fn plan(c: &Campaign, out: &Path) -> Plan {
     }
 }
 
+/// Plans `c` from scratch: every run to do (nothing stored is read).
+pub fn plan_fresh(c: &Campaign) -> Plan {
+    let specs = expand(c);
+    let mut seen = std::collections::BTreeSet::new();
+    let todo = specs
+        .iter()
+        .filter(|s| seen.insert(s.key.clone()))
+        .map(|s| s.run_id)
+        .collect();
+    Plan {
+        stored: vec![None; specs.len()],
+        specs,
+        todo,
+    }
+}
+
 /// Progress of a campaign, handed to the caller after every finished run.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Progress {

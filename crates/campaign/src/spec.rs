@@ -255,7 +255,8 @@ pub fn wave_seed(campaign_seed: u64, k: usize, cell: &Cell) -> u64 {
         cell.tp.to_bits(),
         cell.tz.map(f64::to_bits),
         cell.sector,
-        cell.swell.map(|w| (w.hs.to_bits(), w.tp.to_bits(), w.offset.to_bits()))
+        cell.swell
+            .map(|w| (w.hs.to_bits(), w.tp.to_bits(), w.offset.to_bits()))
     );
     fnv1a(s.as_bytes()) >> 11
 }

@@ -1,11 +1,21 @@
-//! `gangway campaign <CAMPAIGN.toml> [--out DIR] [--jobs N] [--dry-run]`: a campaign of runs
-//! over a scatter diagram or a metocean series (`docs/campaigns.md`). Runs are stored in
-//! `<out>/runs/` as they finish; running the command again after an interruption (even
-//! `kill -9`) runs only what is missing and writes the same results. With everything stored
-//! it only re-assembles and re-draws (change the criteria or the answers' settings freely:
-//! they do not change the runs).
+//! `gangway campaign <CAMPAIGN.toml> [--out DIR] [--jobs N] [--dry-run] [--force]`: a campaign
+//! of runs over a scatter diagram or a metocean series (`docs/campaigns.md`).
+//!
+//! The output directory `OUT` of a campaign holds
+//! * `campaign.json`: whose directory it is (the campaign's name);
+//! * `runs/<key>.json`: the store, one file per finished run, each written atomically as the
+//!   run finishes. Running the same campaign into the same directory again (after `kill -9`,
+//!   or after changing the criteria) runs only what is missing: resuming is the point, so it
+//!   needs no `--force`;
+//! * `results/`: everything assembled from the runs (table, answers, report, figures), written
+//!   into the staging directory `OUT/.results.staging-<pid>` and put in place as a whole
+//!   (`crate::outdir`), so `results/` always holds one complete assembly.
+//!
+//! A directory holding another campaign's runs is taken only with `--force`, which discards
+//! those runs and results (replaced as a whole, as `--force` does for `gangway run`); a
+//! directory holding anything else is refused.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use gw_campaign::engine;
 use gw_campaign::{Campaign, CampaignError};
@@ -17,9 +27,14 @@ use crate::run::{say, Failure};
 pub struct Args {
     /// Campaign file (TOML; see docs/campaigns.md).
     campaign: PathBuf,
-    /// Output directory (default: out/campaigns/<campaign name>); stored runs in it are reused.
+    /// Output directory (default: out/campaigns/<campaign name>); the runs stored in it by the
+    /// same campaign are reused (resume).
     #[arg(long)]
     out: Option<PathBuf>,
+    /// Take a directory that holds another campaign: its stored runs and results are
+    /// discarded.
+    #[arg(long)]
+    force: bool,
     /// Worker threads (default: every core).
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..=1024))]
     jobs: Option<u32>,
@@ -55,6 +70,107 @@ fn pct(v: f64) -> String {
     format!("{:.1} %", v * 100.0)
 }
 
+/// The file naming a campaign directory's owner.
+const MARKER: &str = "campaign.json";
+/// The assembled outputs, replaced as a whole.
+const RESULTS: &str = "results";
+
+/// What the output directory holds before the campaign.
+#[derive(Debug, PartialEq)]
+enum Owner {
+    /// Nothing (missing or empty): a new campaign.
+    New,
+    /// The stored runs of this campaign: resume.
+    Same,
+    /// The stored runs of another campaign (its name, or why it cannot be read).
+    Other(String),
+}
+
+/// Looks at `out` (without following a symbolic link); `Err` when it holds anything else
+/// than a campaign's files or cannot be read.
+fn owner(out: &Path, name: &str) -> Result<Owner, String> {
+    let md = match std::fs::symlink_metadata(out) {
+        Ok(m) => m,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(Owner::New),
+        Err(e) => {
+            return Err(format!(
+                "cannot read output directory {}: {e}",
+                out.display()
+            ))
+        }
+    };
+    let not = |what: String| {
+        format!(
+            "output directory {} is not a campaign's directory ({what}); choose a new or empty directory",
+            out.display()
+        )
+    };
+    if md.file_type().is_symlink() || !md.is_dir() {
+        return Err(not("it is not a directory".into()));
+    }
+    let mut names = Vec::new();
+    for e in std::fs::read_dir(out)
+        .map_err(|e| format!("cannot read output directory {}: {e}", out.display()))?
+    {
+        let e = e.map_err(|e| format!("cannot read output directory {}: {e}", out.display()))?;
+        names.push(e.file_name().to_string_lossy().into_owned());
+    }
+    names.sort();
+    if let Some(n) = names
+        .iter()
+        .find(|n| ![MARKER, "runs", RESULTS].contains(&n.as_str()) && !n.starts_with(".results."))
+    {
+        return Err(not(format!("it holds `{n}`, which no campaign writes")));
+    }
+    if names.is_empty() {
+        return Ok(Owner::New);
+    }
+    let marker = out.join(MARKER);
+    let text = match std::fs::read_to_string(&marker) {
+        Ok(t) => t,
+        Err(e) => {
+            return Ok(Owner::Other(format!(
+                "{} unreadable: {e}",
+                marker.display()
+            )))
+        }
+    };
+    let v: serde_json::Value = match serde_json::from_str(&text) {
+        Ok(v) => v,
+        Err(e) => {
+            return Ok(Owner::Other(format!(
+                "{} unreadable: {e}",
+                marker.display()
+            )))
+        }
+    };
+    match v.get("campaign").and_then(|x| x.as_str()) {
+        Some(n) if n == name => Ok(Owner::Same),
+        Some(n) => Ok(Owner::Other(format!("campaign `{n}`"))),
+        None => Ok(Owner::Other(format!(
+            "{} has no `campaign`",
+            marker.display()
+        ))),
+    }
+}
+
+/// Removes what a campaign wrote into `out` (its marker, runs and results).
+fn discard(out: &Path) -> Result<(), Failure> {
+    for n in ["runs", RESULTS] {
+        let p = out.join(n);
+        if p.exists() {
+            std::fs::remove_dir_all(&p)
+                .map_err(|e| Failure::Output(format!("cannot remove {}: {e}", p.display())))?;
+        }
+    }
+    let m = out.join(MARKER);
+    if m.exists() {
+        std::fs::remove_file(&m)
+            .map_err(|e| Failure::Output(format!("cannot remove {}: {e}", m.display())))?;
+    }
+    Ok(())
+}
+
 /// Runs `gangway campaign`.
 pub fn main(a: Args) -> Result<(), Failure> {
     let c = Campaign::load(&a.campaign).map_err(fail)?;
@@ -66,7 +182,22 @@ pub fn main(a: Args) -> Result<(), Failure> {
     let jobs = a.jobs.map(|j| j as usize).unwrap_or_else(|| {
         std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get)
     });
-    let plan = engine::plan(&c, &out);
+    let who = owner(&out, &c.name).map_err(Failure::Output)?;
+    let fresh = match &who {
+        Owner::New | Owner::Same => false,
+        Owner::Other(_) if a.force => true,
+        Owner::Other(what) => {
+            return Err(Failure::Output(format!(
+                "output directory {} holds the stored runs of another campaign ({what}); pass --force to discard them, or choose another --out",
+                out.display()
+            )))
+        }
+    };
+    let plan = if fresh {
+        engine::plan_fresh(&c)
+    } else {
+        engine::plan(&c, &out)
+    };
     let op = &c.operation;
     let sim = c.cells.iter().filter(|x| x.simulated).count();
     let head = format!(
@@ -98,6 +229,16 @@ pub fn main(a: Args) -> Result<(), Failure> {
     if !a.quiet {
         say(&head);
     }
+    if fresh {
+        discard(&out)?;
+    }
+    std::fs::create_dir_all(&out)
+        .map_err(|e| Failure::Output(format!("cannot create {}: {e}", out.display())))?;
+    gw_record::write_json_atomic(
+        out.join(MARKER),
+        &serde_json::json!({ "campaign": c.name, "tool": "gangway campaign" }),
+    )
+    .map_err(|e| Failure::Output(e.to_string()))?;
     let bar = if a.quiet || plan.todo.is_empty() {
         indicatif::ProgressBar::hidden()
     } else {
@@ -118,7 +259,15 @@ pub fn main(a: Args) -> Result<(), Failure> {
     })
     .map_err(fail)?;
     bar.finish_and_clear();
-    engine::write_outputs(&c, &out, &done).map_err(fail)?;
+    {
+        use crate::outdir::{remove_stale, Places, Staging};
+        let places =
+            Places::new(&out.join(RESULTS), std::process::id()).map_err(Failure::Output)?;
+        remove_stale(&places);
+        let staging = Staging::create(places).map_err(Failure::Output)?;
+        engine::write_outputs(&c, staging.dir(), &done).map_err(fail)?;
+        staging.commit().map_err(Failure::Output)?;
+    }
     if a.quiet {
         return Ok(());
     }
@@ -163,6 +312,10 @@ pub fn main(a: Args) -> Result<(), Failure> {
             ans.failed_runs
         ));
     }
-    say(&format!("outputs in {}", out.display()));
+    say(&format!(
+        "results in {}, runs stored in {}",
+        out.join(RESULTS).display(),
+        out.join("runs").display()
+    ));
     Ok(())
 }

@@ -16,10 +16,10 @@
 //! Exit codes: 0 success, 1 the simulation failed (numerical trouble, reported with time and
 //! signal), 2 bad input (file, key or line named) or output error.
 
+mod campaign;
 mod compare;
 mod fmu;
 mod outdir;
-mod campaign;
 mod run;
 mod testbench;
 

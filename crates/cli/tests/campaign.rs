@@ -1,7 +1,9 @@
 //! `gangway campaign`: a campaign killed with SIGKILL and run again finishes only what is
 //! missing and writes the same table as an uninterrupted run (on another thread count); a
 //! cell's result equals a single `gangway run` of the same sea state and seed; bad input is
-//! refused before any run starts; a dry run only counts and estimates.
+//! refused before any run starts; a dry run only counts and estimates; the output directory:
+//! the same campaign resumes, another campaign's needs `--force`, anything else is refused,
+//! `results/` is replaced as a whole.
 
 use std::path::Path;
 use std::process::{Command, Stdio};
@@ -37,7 +39,12 @@ fn stored(dir: &Path) -> usize {
 fn outputs(dir: &Path) -> Vec<(String, Vec<u8>)> {
     ["results.csv", "results.parquet", "answers.json"]
         .iter()
-        .map(|f| (f.to_string(), std::fs::read(dir.join(f)).unwrap()))
+        .map(|f| {
+            (
+                f.to_string(),
+                std::fs::read(dir.join("results").join(f)).unwrap(),
+            )
+        })
         .collect()
 }
 
@@ -75,7 +82,7 @@ fn kill_9_mid_campaign_then_rerun_gives_the_identical_table() {
         (1..total).contains(&done),
         "the kill came too late or too early: {done} of {total} runs stored"
     );
-    assert!(!cut.join("results.csv").exists());
+    assert!(!cut.join("results").exists());
     // the rerun runs only what is missing
     let out = gangway()
         .current_dir(d.path())
@@ -148,7 +155,7 @@ fn a_cells_result_equals_a_single_gangway_run() {
         .status()
         .unwrap();
     assert!(st.success());
-    let csv = std::fs::read_to_string(d.path().join("camp/results.csv")).unwrap();
+    let csv = std::fs::read_to_string(d.path().join("camp/results/results.csv")).unwrap();
     let mut lines = csv.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
     let row: Vec<&str> = lines.next().unwrap().split(',').collect();
@@ -284,4 +291,99 @@ fn dry_run_counts_and_estimates_and_runs_nothing() {
         "{text}"
     );
     assert!(!d.path().join("o").exists(), "a dry run wrote something");
+}
+
+fn campaign(dir: &Path, args: &[&str]) -> std::process::Output {
+    gangway()
+        .current_dir(dir)
+        .arg("campaign")
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+#[test]
+fn output_directory_same_campaign_resumes_another_needs_force_anything_else_is_refused() {
+    let d = tempfile::tempdir().unwrap();
+    std::fs::write(d.path().join("c.toml"), campaign_text(40.0, 1)).unwrap();
+    std::fs::write(d.path().join("d.csv"), DIAGRAM).unwrap();
+    let first = campaign(d.path(), &["c.toml", "--out", "o"]);
+    assert!(
+        first.status.success(),
+        "{}",
+        String::from_utf8_lossy(&first.stderr)
+    );
+    let o = d.path().join("o");
+    let mut names: Vec<String> = std::fs::read_dir(&o)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .collect();
+    names.sort();
+    assert_eq!(names, ["campaign.json", "results", "runs"]);
+    let table = std::fs::read(o.join("results/results.csv")).unwrap();
+    // the same campaign into the same named directory: resumes, no --force needed; results/
+    // replaced as a whole (a file put there is gone), the same table
+    std::fs::write(o.join("results/notes.txt"), "mine").unwrap();
+    // a stale staging directory of a dead process beside results/ is removed
+    std::fs::create_dir_all(o.join(".results.staging-999999001")).unwrap();
+    let again = campaign(d.path(), &["c.toml", "--out", "o"]);
+    assert!(
+        again.status.success(),
+        "{}",
+        String::from_utf8_lossy(&again.stderr)
+    );
+    let text = String::from_utf8_lossy(&again.stdout);
+    assert!(text.contains("5 stored, 0 to do"), "{text}");
+    assert!(!o.join("results/notes.txt").exists());
+    assert!(!o.join(".results.staging-999999001").exists());
+    assert_eq!(std::fs::read(o.join("results/results.csv")).unwrap(), table);
+    // another campaign: refused without --force, nothing touched
+    let other = campaign_text(40.0, 1).replace("cli test", "another");
+    std::fs::write(d.path().join("c2.toml"), other).unwrap();
+    let refused = campaign(d.path(), &["c2.toml", "--out", "o"]);
+    assert_eq!(refused.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&refused.stderr);
+    assert!(
+        err.contains(
+            "holds the stored runs of another campaign (campaign `cli test`); pass --force"
+        ),
+        "{err}"
+    );
+    assert_eq!(stored(&o), 5);
+    // ... a dry run says so too, and writes nothing
+    let dry = campaign(d.path(), &["c2.toml", "--out", "o", "--dry-run"]);
+    assert_eq!(dry.status.code(), Some(2));
+    // with --force its runs are discarded and everything runs again
+    let forced = campaign(d.path(), &["c2.toml", "--out", "o", "--force"]);
+    assert!(
+        forced.status.success(),
+        "{}",
+        String::from_utf8_lossy(&forced.stderr)
+    );
+    let text = String::from_utf8_lossy(&forced.stdout);
+    assert!(text.contains("0 stored, 5 to do"), "{text}");
+    let marker: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(o.join("campaign.json")).unwrap()).unwrap();
+    assert_eq!(marker["campaign"], "another");
+    // the same inputs under another name: the same table
+    assert_eq!(
+        std::fs::read(o.join("results/results.csv")).unwrap().len(),
+        table.len()
+    );
+    // a directory holding anything else is refused, even with --force
+    std::fs::create_dir_all(d.path().join("mine")).unwrap();
+    std::fs::write(d.path().join("mine/thesis.tex"), "x").unwrap();
+    let other = campaign(d.path(), &["c.toml", "--out", "mine", "--force"]);
+    assert_eq!(other.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&other.stderr);
+    assert!(
+        err.contains(
+            "is not a campaign's directory (it holds `thesis.tex`, which no campaign writes)"
+        ),
+        "{err}"
+    );
+    assert_eq!(
+        std::fs::read_to_string(d.path().join("mine/thesis.tex")).unwrap(),
+        "x"
+    );
 }

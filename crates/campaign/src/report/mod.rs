@@ -744,7 +744,13 @@ fn page(c: &Campaign, a: &Assembled, figs: &[(usize, Vec<(Figure, String)>)]) ->
             "criteria evaluated from",
             format!("{} s (AMC lock at {} s)", op.evaluate_from, op.amc_on_time),
         ),
-        ("seeds", format!("{} per cell (campaign seed {}; the wave seed of each run is in the run table)", op.seeds, op.seed)),
+        (
+            "seeds",
+            format!(
+                "{} per cell (campaign seed {}; the wave seed of each run is in the run table)",
+                op.seeds, op.seed
+            ),
+        ),
         ("heading", heading),
         (
             "configurations",
