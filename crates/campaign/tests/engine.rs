@@ -116,7 +116,18 @@ fn stored_rows_read_back_bit_for_bit_and_specs_survive_json() {
     assert_eq!(ss["tp"]["value"].as_float(), Some(9.0));
     assert_eq!(ss["heading"]["value"].as_float(), Some(165.0));
     assert_eq!(ss["seed"].as_integer(), Some(spec.seed as i64));
-    // the wave seed: campaign seed 1, seed id 1, the cell's sea state
+    // the wave seed (docs/campaigns.md): FNV-1a 64 of "campaign seed/seed id/the cell's Hs, Tp
+    // bits/Tz/sector/swell", top 53 bits; here campaign seed 1, seed id 1, Hs 2 m, Tp 9 s (bits
+    // 0x4000000000000000 and 0x4022000000000000), no Tz, sector or swell; FNV-1a by hand
+    let fnv = |b: &[u8]| {
+        b.iter().fold(0xcbf2_9ce4_8422_2325_u64, |h, &x| {
+            (h ^ u64::from(x)).wrapping_mul(0x0000_0100_0000_01b3)
+        })
+    };
+    assert_eq!(
+        spec.seed,
+        fnv(b"1/1/4000000000000000/4022000000000000/None/None/None") >> 11
+    );
     assert_eq!(spec.seed, gw_campaign::spec::wave_seed(1, 1, &c.cells[1]));
     assert!(spec.seed < 1 << 53);
     // cells get different seeds; the seed ids of a cell differ

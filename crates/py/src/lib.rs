@@ -11,6 +11,7 @@
 //! Nothing here converts units except at the edge: every value crossing into Python is SI,
 //! the signal table carries the display unit and its conversion.
 
+mod campaign;
 mod errors;
 mod run;
 mod scenario;
@@ -31,5 +32,8 @@ fn _gangway(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(scenario::builtin_params, m)?)?;
     m.add_function(wrap_pyfunction!(run::run, m)?)?;
     m.add_function(wrap_pyfunction!(run::signals, m)?)?;
+    m.add_function(wrap_pyfunction!(campaign::campaign_expand, m)?)?;
+    m.add_function(wrap_pyfunction!(campaign::campaign_run_one, m)?)?;
+    m.add_function(wrap_pyfunction!(campaign::campaign_assemble, m)?)?;
     Ok(())
 }

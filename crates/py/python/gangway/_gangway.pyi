@@ -111,3 +111,9 @@ def run(
     """(log columns JSON, one SI array per column, summary JSON, wall time [s])."""
 def signals(scenario: Scenario) -> str:
     """The signal table as JSON text."""
+def campaign_expand(path: str) -> List[str]:
+    """Every run spec of a campaign file (JSON text each), in run order."""
+def campaign_run_one(spec: str) -> str:
+    """One run (spec JSON → row JSON), GIL released."""
+def campaign_assemble(path: str, rows: List[str], out: str) -> str:
+    """Rows (JSON) → results written into ``out``; the answers as JSON text."""
