@@ -135,7 +135,7 @@ def test_bad_campaign_input_raises_with_file_line_and_key(tmp_path):
     with pytest.raises(gangway.InputError) as e:
         campaign.expand(bad)
     assert e.value.file.endswith("c.toml")
-    assert e.value.line == 19
+    assert e.value.line == 18
     assert e.value.key == "criteria.gangway_wobble"
     assert "unknown criterion" in str(e.value)
     # probabilities that do not sum to 1
