@@ -24,9 +24,13 @@ import tomllib
 from collections import defaultdict
 from pathlib import Path
 
-# t(0.975; df), df = 1..9 (e.g. NIST/SEMATECH e-Handbook, table 1.3.6.7.2)
-T975 = [12.706204736, 4.302652730, 3.182446305, 2.776445105, 2.570581836, 2.446911851,
-        2.364624252, 2.306004135, 2.262157163]
+# t(0.975; df): closed forms for 1 and 2 degrees of freedom (t = tan(pi (p - 1/2)) and
+# t = (2p - 1) / sqrt(2 p (1 - p))), printed values for 3..9 (NIST/SEMATECH e-Handbook,
+# table 1.3.6.7.2; 9 digits, so intervals from 4 or more seeds agree to about 1e-9)
+P = 0.975
+T975 = [math.tan(math.pi * (P - 0.5)), (2 * P - 1) / math.sqrt(2 * P * (1 - P)),
+        3.182446305, 2.776445105, 2.570581836, 2.446911851, 2.364624252, 2.306004135,
+        2.262157163]
 
 
 def value(v):
@@ -73,8 +77,8 @@ def main(campaign_file, results_dir):
 
     bad = []
 
-    def check(name, mine, tool):
-        ok = abs(mine - tool) <= 1e-12
+    def check(name, mine, tool, tol=1e-12):
+        ok = abs(mine - tool) <= tol
         print(f"{name:44} {mine:.12g}  tool {tool:.12g}  {'ok' if ok else 'DIFFERS'}")
         if not ok:
             bad.append(name)
@@ -86,14 +90,19 @@ def main(campaign_file, results_dir):
 
     reps = [sum(p) / n for p in passes]
     m, lo, hi = est(reps)
+    tol_t = 1e-12 if seeds <= 3 else 1e-8
+    print("replicates", [round(x, 6) for x in reps], "tool", ca["overall"]["replicates"])
     check("operability mean", m, ca["overall"]["mean"])
-    check("operability 95 % lower", lo, ca["overall"]["lo"])
-    check("operability 95 % upper", hi, ca["overall"]["hi"])
+    check("operability 95 % lower", lo, ca["overall"]["lo"], tol_t)
+    check("operability 95 % upper", hi, ca["overall"]["hi"], tol_t)
     check("Hs threshold share", sum(hs_ok) / n, ca["overall_hs"])
     for g in ca["per_month"]:
         idx = [i for i in range(n) if months[i] == g["index"]]
         r = [sum(p[i] for i in idx) / len(idx) for p in passes]
-        check(f"month {g['index']:2} operability", statistics.fmean(r), g["operability"]["mean"])
+        mm, ml, mh = est(r)
+        check(f"month {g['index']:2} operability", mm, g["operability"]["mean"])
+        check(f"month {g['index']:2} 95 % lower", ml, g["operability"]["lo"], tol_t)
+        check(f"month {g['index']:2} 95 % upper", mh, g["operability"]["hi"], tol_t)
         check(f"month {g['index']:2} Hs threshold", sum(hs_ok[i] for i in idx) / len(idx),
               g["hs_threshold"])
 
@@ -111,9 +120,8 @@ def main(campaign_file, results_dir):
     tot = sum(lim.values())
     tool = dict(ca["limiting_share"])
     for name, w in sorted(lim.items(), key=lambda kv: -kv[1]):
-        label = name if name is not None else "(not simulated)"
-        print(f"  limiting {label}: {w / tot:.4f} of the non-operable time"
-              f"  tool {tool.get(name, tool.get('hs_max', float('nan'))):.4f}")
+        label = name if name is not None else "hs_above_simulated_range"
+        check(f"limiting share {label}", w / tot, tool.get(label, math.nan))
 
     # windows: maximal runs of operable records
     def windows(ok):

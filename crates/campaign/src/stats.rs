@@ -156,7 +156,8 @@ pub struct Estimate {
 }
 
 impl Estimate {
-    /// The estimate of `reps`; with `clip` the interval is clipped to [0, 1] (probabilities).
+    /// The estimate of `reps`, all of a non-negative quantity (probabilities, counts,
+    /// lengths): the interval is clipped below at 0, and with `clip` (probabilities) above at 1.
     pub fn of(reps: &[f64], clip: bool) -> Estimate {
         let n = reps.len();
         let mean = if n == 0 {
@@ -168,9 +169,8 @@ impl Estimate {
             let var = reps.iter().fold(0.0, |a, r| a + (r - mean).powi(2)) / (n - 1) as f64;
             let half = student_t_quantile(0.5 + CONFIDENCE / 2.0, (n - 1) as f64)
                 * (var / n as f64).sqrt();
-            let (mut lo, mut hi) = (mean - half, mean + half);
+            let (lo, mut hi) = ((mean - half).max(0.0), mean + half);
             if clip {
-                lo = lo.max(0.0);
                 hi = hi.min(1.0);
             }
             (Some(lo), Some(hi))
@@ -228,6 +228,12 @@ mod tests {
         assert!((e.lo.unwrap() - (0.6 - half)).abs() < 1e-9);
         assert!((e.hi.unwrap() - (0.6 + half).min(1.0)).abs() < 1e-9);
         assert_eq!(Estimate::of(&[0.3], true).lo, None);
+        // a count or a length: never below 0, not clipped at 1 (mean 10, s = 10, half width
+        // t(0.975; 2)·10/√3 = 24.84)
+        let w = Estimate::of(&[0.0, 10.0, 20.0], false);
+        assert_eq!(w.lo, Some(0.0));
+        let half = 4.302_652_729_749_464 * 10.0 / 3f64.sqrt();
+        assert!((w.hi.unwrap() - (10.0 + half)).abs() < 1e-8, "{:?}", w.hi);
         let same = Estimate::of(&[1.0, 1.0, 1.0], true);
         assert_eq!((same.lo, same.hi), (Some(1.0), Some(1.0)));
     }

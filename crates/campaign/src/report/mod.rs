@@ -172,7 +172,7 @@ pub fn figures(c: &Campaign, k: usize, a: &ConfigAnswers) -> Vec<Figure> {
         })
         .collect();
     legend.push((
-        "pale: every seed passes (the criterion closest to its limit)".into(),
+        "pale: every seed passes (the criterion closest to its limit); numbers: share of the seeds passing".into(),
         RGBColor(235, 235, 235),
     ));
     out.push(Figure {
@@ -196,7 +196,11 @@ pub fn figures(c: &Campaign, k: usize, a: &ConfigAnswers) -> Vec<Figure> {
                         } else {
                             col
                         },
-                        label: format!("{:.0}%", g.operability * 100.0),
+                        label: if g.limiting == NOT_SIMULATED {
+                            "n/s".into()
+                        } else {
+                            format!("{:.0}%", g.operability * 100.0)
+                        },
                     }
                 })
                 .collect(),
