@@ -87,7 +87,8 @@ def test_assemble_refuses_missing_rows(setup, tmp_path):
 
 
 def test_dask_local_cluster_two_workers_equals_the_local_campaign(setup):
-    distributed = pytest.importorskip("dask.distributed")
+    # not skipped without dask: CI installs it (pip install "dask[distributed]")
+    import dask.distributed as distributed
     out = setup / "dask"
     seen = []
     with distributed.LocalCluster(
