@@ -3,7 +3,9 @@
 # (scenarios/campaigns/north_atlantic_sov.toml: 62 cells with Hs <= 4.5 m, 3 seeds, 30 min per
 # sea state = 186 runs, 93 h simulated) from scratch to the results table and the report, on
 # all cores (or JOBS=n). Prints the dry-run estimate, the wall time, the throughput and the
-# answer. Takes tens of minutes on a 2-core machine; OUT=dir keeps the outputs (default: a
+# answer. Measured on the 2-core development machine (shared, load average 3-8): 31.4 min
+# wall time, 5.9 runs/min, 178x real time overall (docs/campaigns.md, Benchmark); the dry
+# run's estimate 20 min 40 s is the unshared machine's; OUT=dir keeps the outputs (default: a
 # temporary directory, removed at the end); GANGWAY=path uses that binary instead of building.
 set -euo pipefail
 cd "$(dirname "$0")/.."
