@@ -17,6 +17,7 @@
 //! Exit codes: 0 success, 1 the simulation failed (numerical trouble, reported with time and
 //! signal), 2 bad input (file, key or line named) or output error.
 
+mod campaign;
 mod compare;
 mod fmu;
 mod outdir;
@@ -205,6 +206,8 @@ enum Cmd {
         #[command(subcommand)]
         cmd: fmu::FmuCmd,
     },
+    /// Run a campaign over a scatter diagram or a metocean series (docs/campaigns.md).
+    Campaign(campaign::Args),
 }
 
 #[derive(Subcommand)]
@@ -345,6 +348,7 @@ fn main() -> ExitCode {
             run::say(gw_scenario::BUILTIN_PARAMS.trim_end_matches('\n'));
             Ok(())
         }
+        Cmd::Campaign(args) => campaign::main(args),
     };
     match res {
         Ok(()) => ExitCode::SUCCESS,
