@@ -61,7 +61,7 @@ impl Fluid {
 
     /// Mass per unit liquid volume at atmospheric pressure [kg/m³].
     #[inline]
-    fn mass_ratio(&self) -> f64 {
+    pub fn mass_ratio(&self) -> f64 {
         self.density + self.air_fraction * RHO_AIR
     }
 
@@ -100,9 +100,133 @@ impl Fluid {
     }
 }
 
+/// Lowest absolute pressure the table covers [Pa]: below it (return lines near tank pressure,
+/// cavitation) the entrained air makes `v(p)` strongly curved and the exact law is evaluated.
+pub const TABLE_P_ABS_MIN: f64 = 3.0e5;
+/// Highest gauge pressure the table covers [Pa] (above every relief setting of the built-in
+/// gangway); beyond it the exact law is evaluated.
+pub const TABLE_P_MAX: f64 = 600e5;
+/// Knot spacing of the table [Pa] (0.2 bar): the cubic Hermite error bound
+/// `h⁴/384·max|v''''|` is 2e-9 of v at the table's low end (`docs/integration.md` §Speed).
+pub const TABLE_STEP: f64 = 2.0e4;
+
+/// The fluid law of [`Fluid::state`] tabulated for speed: `v(p)` and `dv/dp` at knots every
+/// [`TABLE_STEP`] from [`TABLE_P_ABS_MIN`] (absolute) to [`TABLE_P_MAX`], joined by cubic
+/// Hermite polynomials; `v` between knots is the cubic and `dv/dp` **its derivative**, so that
+/// ρ(p) and β(p) still come from one `v(p)` and node mass stays an exact state function.
+/// Outside the covered range the exact law is evaluated. Largest deviations from the exact law
+/// over the range (test `table_matches_the_exact_law`): ρ 1e-9 relative, β 2e-6 relative. The
+/// exact law needs one `exp` and one `powf` per node evaluation, the table one polynomial.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FluidTable {
+    fluid: Fluid,
+    /// Gauge pressure of knot 0 [Pa].
+    p0: f64,
+    /// 1 / TABLE_STEP [1/Pa].
+    inv_h: f64,
+    /// Intervals covered [-].
+    intervals: usize,
+    /// Per knot: v [-] and h·dv/dp [-].
+    knots: Vec<[f64; 2]>,
+    /// Mass per unit liquid volume at atmospheric pressure [kg/m³].
+    mass_ratio: f64,
+}
+
+impl FluidTable {
+    /// The table of `fluid`'s law.
+    pub fn new(fluid: &Fluid) -> Self {
+        let p0 = TABLE_P_ABS_MIN - P_ATM;
+        let intervals = ((TABLE_P_MAX - p0) / TABLE_STEP).ceil() as usize;
+        let knots = (0..=intervals)
+            .map(|i| {
+                let (v, dv) = fluid.specific_volume_ratio(p0 + i as f64 * TABLE_STEP);
+                [v, dv * TABLE_STEP]
+            })
+            .collect();
+        Self {
+            fluid: fluid.clone(),
+            p0,
+            inv_h: 1.0 / TABLE_STEP,
+            intervals,
+            knots,
+            mass_ratio: fluid.mass_ratio(),
+        }
+    }
+
+    /// The fluid tabulated.
+    pub fn fluid(&self) -> &Fluid {
+        &self.fluid
+    }
+
+    /// v(p) [-] and dv/dp [1/Pa] at gauge pressure `p` [Pa] (table inside its range).
+    #[inline]
+    pub fn specific_volume_ratio(&self, p: f64) -> (f64, f64) {
+        let x = (p - self.p0) * self.inv_h;
+        if !(x >= 0.0 && x < self.intervals as f64) {
+            return self.fluid.specific_volume_ratio(p);
+        }
+        let i = x as usize;
+        let t = x - i as f64;
+        let [v0, m0] = self.knots[i];
+        let [v1, m1] = self.knots[i + 1];
+        // cubic Hermite on [0, 1] and its derivative
+        let t2 = t * t;
+        let t3 = t2 * t;
+        let h00 = 2.0 * t3 - 3.0 * t2 + 1.0;
+        let h10 = t3 - 2.0 * t2 + t;
+        let h01 = -2.0 * t3 + 3.0 * t2;
+        let h11 = t3 - t2;
+        let v = h00 * v0 + h10 * m0 + h01 * v1 + h11 * m1;
+        let d00 = 6.0 * t2 - 6.0 * t;
+        let d10 = 3.0 * t2 - 4.0 * t + 1.0;
+        let d11 = 3.0 * t2 - 2.0 * t;
+        let dv = (d00 * (v0 - v1) + d10 * m0 + d11 * m1) * self.inv_h;
+        (v, dv)
+    }
+
+    /// Density ρ(p) [kg/m³] and effective bulk modulus β(p) [Pa] at gauge pressure `p` [Pa],
+    /// as [`Fluid::state`] from the tabulated `v(p)`.
+    #[inline]
+    pub fn state(&self, p: f64) -> (f64, f64) {
+        let (v, dv) = self.specific_volume_ratio(p);
+        (self.mass_ratio / v, -v / dv)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn table_matches_the_exact_law() {
+        let f = aws32();
+        let t = FluidTable::new(&f);
+        let (mut e_rho, mut e_beta, mut e_cons) = (0.0f64, 0.0f64, 0.0f64);
+        let n = 400_000;
+        for k in 0..=n {
+            // from below the table (exact there) to above it
+            let p = -0.9e5 + (650e5 + 0.9e5) * k as f64 / n as f64;
+            let (r1, b1) = t.state(p);
+            let (r0, b0) = f.state(p);
+            e_rho = e_rho.max((r1 / r0 - 1.0).abs());
+            e_beta = e_beta.max((b1 / b0 - 1.0).abs());
+            // ρ and β of the table are consistent: β = ρ/(dρ/dp) with dρ/dp of the table's ρ
+            let dp = 1.0;
+            if (p - t.p0) * t.inv_h > 1e-3 && p + dp < TABLE_P_MAX - TABLE_STEP {
+                let drho = (t.state(p + dp).0 - t.state(p - dp).0) / (2.0 * dp);
+                e_cons = e_cons.max((r1 / drho / b1 - 1.0).abs());
+            }
+        }
+        assert!(e_rho < 1e-9, "density {e_rho:e}");
+        assert!(e_beta < 2e-6, "bulk modulus {e_beta:e}");
+        assert!(e_cons < 1e-5, "consistency {e_cons:e}");
+        // outside the range the exact law itself
+        assert_eq!(t.state(-0.5e5), f.state(-0.5e5));
+        assert_eq!(t.state(700e5), f.state(700e5));
+        // at a knot the exact values
+        let pk = t.p0 + 1000.0 * TABLE_STEP;
+        assert!((t.state(pk).0 / f.state(pk).0 - 1.0).abs() < 1e-15);
+    }
 
     fn aws32() -> Fluid {
         Fluid {

@@ -53,6 +53,20 @@ pub struct Options {
     pub settle_time: f64,
     /// Newton settings.
     pub newton: NewtonOptions,
+    /// How the hydraulic fluid law is evaluated.
+    #[serde(default)]
+    pub fluid_law: FluidLaw,
+}
+
+/// How the fluid law (`crate::fluid`) is evaluated in the circuits.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum FluidLaw {
+    /// The closed form (one `exp` and one `powf` per node and evaluation).
+    Exact,
+    /// The cubic Hermite table [`crate::fluid::FluidTable`] (ρ within 1e-9, β within 2e-6 of
+    /// the closed form; the exact law below 3 bar absolute and above 600 bar).
+    #[default]
+    Tabulated,
 }
 
 /// An ideal velocity-source drive with a delay (the telescoping winch, thesis §8.4, and for now

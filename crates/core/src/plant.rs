@@ -44,10 +44,18 @@ pub struct PlantScratch {
 }
 
 impl Model {
-    /// A plant scratch sized for this model's circuits.
+    /// A plant scratch sized for this model's circuits, with the fluid law of
+    /// `opt.fluid_law`.
     pub fn scratch(&self) -> PlantScratch {
         PlantScratch {
-            circuits: self.circuits.iter().map(|c| c.scratch()).collect(),
+            circuits: self
+                .circuits
+                .iter()
+                .map(|c| match self.opt.fluid_law {
+                    crate::model::FluidLaw::Exact => c.scratch(),
+                    crate::model::FluidLaw::Tabulated => c.scratch_tabulated(),
+                })
+                .collect(),
         }
     }
 }

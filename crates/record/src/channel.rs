@@ -68,12 +68,145 @@ pub fn parse_header(header: &str) -> (String, String) {
 /// tiny or huge values do not turn into hundreds of digits. NaN is written as `NaN`,
 /// infinities as `inf` and `-inf`. Deterministic and platform independent.
 pub fn format_value(v: f64, out: &mut String) {
-    let a = v.abs();
-    // `write!` into a String cannot fail.
-    if v == 0.0 || !v.is_finite() || (1e-5..1e16).contains(&a) {
+    if v == 0.0 || !v.is_finite() {
+        // `write!` into a String cannot fail.
         let _ = write!(out, "{v}");
+        return;
+    }
+    // The shortest round-trip digits from Ryu (U. Adams, *Ryū: fast float-to-string
+    // conversion*, PLDI 2018), laid out as Rust's `Display`/`LowerExp` lay out theirs: both
+    // algorithms give the shortest digit string that parses back to `v`, the one closest to
+    // `v` when several are shortest, so the text is the same (checked against `Display` and
+    // `LowerExp` in the tests) at a fraction of the cost.
+    let mut buf = ryu::Buffer::new();
+    let s = buf.format_finite(v).as_bytes();
+    let (neg, s) = match s.split_first() {
+        Some((b'-', rest)) => (true, rest),
+        _ => (false, s),
+    };
+    let (mant, exp) = match s.iter().position(|&c| c == b'e' || c == b'E') {
+        Some(i) => (&s[..i], parse_exp(&s[i + 1..])),
+        None => (s, 0),
+    };
+    // digits without the point; `point` = digits before the point in `mant`
+    let mut digits = [0u8; 24];
+    let mut nd = 0;
+    let mut point = mant.len() as i32;
+    for (i, &c) in mant.iter().enumerate() {
+        if c == b'.' {
+            point = i as i32;
+        } else {
+            digits[nd] = c;
+            nd += 1;
+        }
+    }
+    // strip leading zeros (each moves the point left) and trailing zeros
+    let mut lead = 0;
+    while lead < nd && digits[lead] == b'0' {
+        lead += 1;
+    }
+    let mut end = nd;
+    while end > lead && digits[end - 1] == b'0' {
+        end -= 1;
+    }
+    let d = &digits[lead..end];
+    // v = 0.d × 10^p
+    let p = point - lead as i32 + exp;
+    // Ties: when v lies exactly halfway between two shortest candidates, Ryu rounds the last
+    // digit to even and Rust's formatter up. A tie needs the exact decimal expansion of v to
+    // have one digit more than the shortest form: v = m·2^e2 has exactly −(e2 + tz) fractional
+    // digits (tz trailing zero bits of m), so p − (e2 + tz) significant digits. Those values
+    // (and integers beyond 2^53) take Rust's formatter.
+    let bits = v.to_bits();
+    let biased = ((bits >> 52) & 0x7ff) as i32;
+    let frac = bits & ((1u64 << 52) - 1);
+    let (m, e2) = if biased == 0 {
+        (frac, -1074)
     } else {
-        let _ = write!(out, "{v:e}");
+        (frac | (1u64 << 52), biased - 1075)
+    };
+    let e_frac = -(e2 + m.trailing_zeros() as i32);
+    if v.abs() >= 9_007_199_254_740_992.0 || (e_frac > 0 && p + e_frac == d.len() as i32 + 1) {
+        let a = v.abs();
+        if (1e-5..1e16).contains(&a) {
+            let _ = write!(out, "{v}");
+        } else {
+            let _ = write!(out, "{v:e}");
+        }
+        return;
+    }
+    // laid out as ASCII bytes, then appended at once
+    let mut o = [0u8; 32];
+    let mut k = 0;
+    let mut put = |b: u8| {
+        o[k] = b;
+        k += 1;
+    };
+    if neg {
+        put(b'-');
+    }
+    if (1e-5..1e16).contains(&v.abs()) {
+        let n = d.len() as i32;
+        if p <= 0 {
+            put(b'0');
+            put(b'.');
+            for _ in 0..-p {
+                put(b'0');
+            }
+            d.iter().for_each(|&c| put(c));
+        } else if p < n {
+            d[..p as usize].iter().for_each(|&c| put(c));
+            put(b'.');
+            d[p as usize..].iter().for_each(|&c| put(c));
+        } else {
+            d.iter().for_each(|&c| put(c));
+            for _ in 0..p - n {
+                put(b'0');
+            }
+        }
+    } else {
+        put(d[0]);
+        if d.len() > 1 {
+            put(b'.');
+            d[1..].iter().for_each(|&c| put(c));
+        }
+        put(b'e');
+        let mut e = p - 1;
+        if e < 0 {
+            put(b'-');
+            e = -e;
+        }
+        let mut ds = [0u8; 4];
+        let mut m = 0;
+        loop {
+            ds[m] = b'0' + (e % 10) as u8;
+            m += 1;
+            e /= 10;
+            if e == 0 {
+                break;
+            }
+        }
+        ds[..m].iter().rev().for_each(|&c| put(c));
+    }
+    // only ASCII digits, '-', '.' and 'e' were written
+    out.push_str(std::str::from_utf8(&o[..k]).unwrap_or_default());
+}
+
+/// The exponent after Ryu's `e` (optional sign, decimal digits).
+fn parse_exp(s: &[u8]) -> i32 {
+    let (neg, s) = match s.split_first() {
+        Some((b'-', rest)) => (true, rest),
+        Some((b'+', rest)) => (false, rest),
+        _ => (false, s),
+    };
+    let mut e = 0i32;
+    for &c in s {
+        e = e * 10 + i32::from(c - b'0');
+    }
+    if neg {
+        -e
+    } else {
+        e
     }
 }
 
@@ -204,6 +337,92 @@ pub(crate) fn check_len(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The text of the formatter before Ryu (Rust's own shortest round-trip formatting).
+    fn reference(v: f64) -> String {
+        let a = v.abs();
+        if v == 0.0 || !v.is_finite() || (1e-5..1e16).contains(&a) {
+            format!("{v}")
+        } else {
+            format!("{v:e}")
+        }
+    }
+
+    #[test]
+    fn ryu_layout_equals_rust_formatting() {
+        // a deterministic stream of bit patterns (SplitMix64) over the whole f64 range, plus
+        // values of the log's typical sizes and the range edges
+        let mut z: u64 = 0x9E37_79B9_7F4A_7C15;
+        let mut next = || {
+            z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
+            let mut x = z;
+            x = (x ^ (x >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+            x = (x ^ (x >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+            x ^ (x >> 31)
+        };
+        let mut vals: Vec<f64> = vec![
+            1e-5,
+            9.999999999999999e-6,
+            1e16,
+            9999999999999998.0,
+            0.1,
+            0.3,
+            1.0,
+            -1.0,
+            123.0,
+            1e15,
+            1.5e-5,
+            5e-324,
+            f64::MAX,
+            f64::MIN_POSITIVE,
+            2.5e300,
+            -1.234e-6,
+            100.0,
+            0.020000000000000018,
+            41.0,
+            1e-7,
+            12.5,
+            // exact ties between two shortest candidates (Ryu rounds them to even)
+            f64::from_bits(0x4312_9879_088f_f039),
+            24727794678795.5625,
+            1234.00006103515625,
+            -1618162129551699.25,
+        ];
+        for _ in 0..300_000 {
+            let b = next();
+            vals.push(f64::from_bits(b));
+            // typical magnitudes: 1e-8 .. 1e8 with random digits
+            let m = (b >> 11) as f64 / (1u64 << 53) as f64;
+            let e = (b % 17) as i32 - 8;
+            vals.push((m - 0.5) * 10f64.powi(e));
+            vals.push(((b % 100_000) as f64) * 0.02);
+        }
+        // values whose exact expansion has 17 or 18 significant digits (the tie candidates):
+        // j/2^E, j odd, with I integer digits and I + E = S
+        for e in 1..=17i32 {
+            for s_digits in [17, 18] {
+                let i_digits = s_digits - e;
+                if i_digits < 1 {
+                    continue;
+                }
+                for _ in 0..2_000 {
+                    let lo = 10f64.powi(i_digits - 1);
+                    let x = lo + (next() >> 11) as f64 / (1u64 << 53) as f64 * 9.0 * lo;
+                    let j = ((x * 2f64.powi(e)).floor() as u64) | 1;
+                    let v = j as f64 / 2f64.powi(e);
+                    vals.push(v);
+                    vals.push(-v);
+                }
+            }
+        }
+        for v in vals {
+            if v.is_finite() {
+                let mut s = String::new();
+                format_value(v, &mut s);
+                assert_eq!(s, reference(v), "bits {:#x}", v.to_bits());
+            }
+        }
+    }
 
     fn fmt(v: f64) -> String {
         let mut s = String::new();

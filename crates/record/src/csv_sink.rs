@@ -22,12 +22,16 @@ const BUFFER_BYTES: usize = 256 * 1024;
 pub struct CsvSink {
     // Field order matters: the writer (and its file) is dropped before the guard removes the
     // temporary file.
-    writer: Option<csv::Writer<File>>,
+    writer: Option<File>,
     guard: TempFile,
     phase: Phase,
     n_channels: usize,
     rows: u64,
     scratch: String,
+    /// Rows laid out as bytes, written to the file when [`BUFFER_BYTES`] are reached: numbers
+    /// never need CSV quoting, so the rows bypass the `csv` writer's per-byte quoting state
+    /// machine (same bytes, a fraction of the work).
+    lines: Vec<u8>,
     label: String,
 }
 
@@ -37,17 +41,14 @@ impl CsvSink {
     pub fn create(path: impl AsRef<Path>) -> Result<Self, RecordError> {
         let path = path.as_ref();
         let (guard, file) = TempFile::create(path)?;
-        let writer = csv::WriterBuilder::new()
-            .buffer_capacity(BUFFER_BYTES)
-            .terminator(csv::Terminator::Any(b'\n'))
-            .from_writer(file);
         Ok(CsvSink {
-            writer: Some(writer),
+            writer: Some(file),
             guard,
             phase: Phase::Created,
             n_channels: 0,
             rows: 0,
             scratch: String::with_capacity(32),
+            lines: Vec::with_capacity(BUFFER_BYTES + 8 * 1024),
             label: path.display().to_string(),
         })
     }
@@ -69,7 +70,7 @@ impl CsvSink {
         }
     }
 
-    fn writer(&mut self) -> &mut csv::Writer<File> {
+    fn writer(&mut self) -> &mut File {
         // Present until finish(), and every caller checks the phase first.
         self.writer
             .as_mut()
@@ -79,6 +80,27 @@ impl CsvSink {
     fn tmp(&self) -> PathBuf {
         self.guard.tmp.clone()
     }
+
+    fn io_err(&self, action: &'static str, source: std::io::Error) -> RecordError {
+        RecordError::Io {
+            path: self.tmp(),
+            action,
+            source,
+        }
+    }
+
+    /// Writes the buffered rows to the file (after the header, which the csv writer flushed).
+    fn write_lines(&mut self) -> Result<(), RecordError> {
+        use std::io::Write as _;
+        if self.lines.is_empty() {
+            return Ok(());
+        }
+        let lines = std::mem::take(&mut self.lines);
+        let res = self.writer().write_all(&lines);
+        self.lines = lines;
+        self.lines.clear();
+        res.map_err(|e| self.io_err("write", e))
+    }
 }
 
 impl Sink for CsvSink {
@@ -86,8 +108,16 @@ impl Sink for CsvSink {
         self.phase.check_begin(&self.label)?;
         validate_channels(&self.label, channels)?;
         let headers: Vec<String> = channels.iter().map(ChannelInfo::header).collect();
-        let res = self.writer().write_record(&headers);
+        // the header through the csv writer (quoted where CSV needs it), the rows past it
+        let mut w = csv::WriterBuilder::new()
+            .terminator(csv::Terminator::Any(b'\n'))
+            .from_writer(Vec::new());
+        let res = w.write_record(&headers);
         res.map_err(|e| self.csv_err(e))?;
+        let header = w
+            .into_inner()
+            .map_err(|e| self.io_err("write", e.into_error()))?;
+        self.lines.extend_from_slice(&header);
         self.n_channels = channels.len();
         self.phase = Phase::Begun;
         Ok(())
@@ -97,37 +127,32 @@ impl Sink for CsvSink {
         self.phase.check_row(&self.label)?;
         check_len(&self.label, self.rows, self.n_channels, values.len())?;
         let mut scratch = std::mem::take(&mut self.scratch);
-        let mut res = Ok(());
         for &v in values {
             scratch.clear();
             format_value(v, &mut scratch);
-            res = self.writer().write_field(scratch.as_bytes());
-            if res.is_err() {
-                break;
-            }
-        }
-        if res.is_ok() {
-            res = self.writer().write_record(None::<&[u8]>);
+            self.lines.extend_from_slice(scratch.as_bytes());
+            self.lines.push(b',');
         }
         self.scratch = scratch;
-        res.map_err(|e| self.csv_err(e))?;
+        // the last separator becomes the line end (at least one channel: validate_channels)
+        if let Some(last) = self.lines.last_mut() {
+            *last = b'\n';
+        }
+        if self.lines.len() >= BUFFER_BYTES {
+            self.write_lines()?;
+        }
         self.rows += 1;
         Ok(())
     }
 
     fn finish(&mut self) -> Result<(), RecordError> {
         self.phase.check_finish(&self.label)?;
+        self.write_lines()?;
         self.phase = Phase::Finished;
-        let writer = self
+        let file = self
             .writer
             .take()
             .expect("CSV writer present before finish");
-        let tmp = self.tmp();
-        let file = writer.into_inner().map_err(|e| RecordError::Io {
-            path: tmp,
-            action: "flush",
-            source: e.into_error(),
-        })?;
         self.guard.commit(file)
     }
 }

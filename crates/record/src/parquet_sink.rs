@@ -15,9 +15,11 @@ use crate::atomic::TempFile;
 use crate::channel::{check_len, validate_channels, Phase};
 use crate::{ChannelInfo, RecordError, Sink};
 
-/// Default number of rows per Parquet row group. With 100 channels a row group buffers
-/// 65 536 × 100 × 8 B ≈ 52 MB.
-pub const DEFAULT_ROW_GROUP_ROWS: usize = 65_536;
+/// Default number of rows per Parquet row group. With the 150 channels of the built-in model a
+/// row group buffers 8 192 × 150 × 8 B ≈ 10 MB (65 536 rows held 79 MB, most of a 3-hour sea
+/// state's peak memory); a row group of 8 192 rows is still large enough for column-wise reads
+/// and Snappy compression.
+pub const DEFAULT_ROW_GROUP_ROWS: usize = 8_192;
 
 /// Key-value metadata key of the per-column description: a JSON array with one object
 /// `{"column": "<header>", "name": …, "unit": …, "description": …}` per column, in column order.

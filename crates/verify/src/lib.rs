@@ -71,3 +71,118 @@ pub fn sine(dof: usize, amplitude: f64, period: f64) -> gw_core::motion::Excitat
         ramp: None,
     }
 }
+
+/// A run's log (SI rows) and summary, kept for comparing two runs.
+pub struct Logged {
+    /// Column keys.
+    pub keys: Vec<String>,
+    /// SI units of the columns.
+    pub units: Vec<&'static str>,
+    /// Rows, SI, in column order.
+    pub rows: Vec<Vec<f64>>,
+    /// `summary.json`.
+    pub summary: serde_json::Value,
+    /// Wall time of the run loop [s].
+    pub wall: f64,
+}
+
+struct Collect<'a>(&'a mut Vec<Vec<f64>>, &'a mut Vec<(String, &'static str)>);
+
+impl gw_run::Recorder for Collect<'_> {
+    fn begin(&mut self, columns: &[gw_run::Column]) -> Result<(), gw_record::RecordError> {
+        self.1
+            .extend(columns.iter().map(|c| (c.key.clone(), c.si_unit)));
+        Ok(())
+    }
+    fn row(&mut self, si: &[f64]) -> Result<(), gw_record::RecordError> {
+        self.0.push(si.to_vec());
+        Ok(())
+    }
+    fn finish(&mut self) -> Result<(), gw_record::RecordError> {
+        Ok(())
+    }
+}
+
+/// Runs `m` with the runner at its log interval and keeps the log and the summary.
+pub fn logged(m: &Model) -> Logged {
+    let (mut rows, mut cols) = (Vec::new(), Vec::new());
+    let t0 = std::time::Instant::now();
+    let r = gw_run::Run::new(m)
+        .expect("initial state")
+        .finish(&mut Collect(&mut rows, &mut cols))
+        .expect("run completes");
+    Logged {
+        keys: cols.iter().map(|c| c.0.clone()).collect(),
+        units: cols.iter().map(|c| c.1).collect(),
+        rows,
+        summary: r.summary,
+        wall: t0.elapsed().as_secs_f64(),
+    }
+}
+
+/// The largest differences between two logs of the same model and the summary values the
+/// accuracy guards compare (`docs/integration.md` §Accuracy of the error-controlled scheme).
+#[derive(Clone, Debug)]
+pub struct LogDiff {
+    /// Largest distance between the global tip positions of the two logs at equal rows [m].
+    pub tip: f64,
+    /// Largest difference of any pressure column [Pa] and its key.
+    pub pressure: (f64, String),
+    /// Largest relative difference of the tip-error rms and maximum [-].
+    pub tip_error_rel: f64,
+    /// Largest difference of the peak powers relative to the largest peak [-].
+    pub power_rel: f64,
+    /// Difference of the least accumulator fluid volume [l].
+    pub acc_volume_l: f64,
+}
+
+/// Compares log `a` with log `b` (same model, rows at the same instants).
+pub fn diff(a: &Logged, b: &Logged) -> LogDiff {
+    assert_eq!(a.keys, b.keys, "same columns");
+    assert_eq!(a.rows.len(), b.rows.len(), "same rows");
+    let col = |k: &str| a.keys.iter().position(|c| c == k).expect("column");
+    let tip = [col("tip_x"), col("tip_y"), col("tip_z")];
+    let mut d = LogDiff {
+        tip: 0.0,
+        pressure: (0.0, String::new()),
+        tip_error_rel: 0.0,
+        power_rel: 0.0,
+        acc_volume_l: 0.0,
+    };
+    for (ra, rb) in a.rows.iter().zip(&b.rows) {
+        let dist = tip
+            .iter()
+            .map(|&i| (ra[i] - rb[i]).powi(2))
+            .sum::<f64>()
+            .sqrt();
+        d.tip = d.tip.max(dist);
+        for (i, u) in a.units.iter().enumerate() {
+            if *u == "Pa" {
+                let e = (ra[i] - rb[i]).abs();
+                if e > d.pressure.0 {
+                    d.pressure = (e, a.keys[i].clone());
+                }
+            }
+        }
+    }
+    let s = |v: &serde_json::Value, k: &str| v[k].as_f64().unwrap_or(0.0);
+    for k in ["tip_error_rms_m", "tip_error_max_m"] {
+        let (x, y) = (s(&a.summary, k), s(&b.summary, k));
+        d.tip_error_rel = d.tip_error_rel.max((x - y).abs() / y.abs().max(1e-12));
+    }
+    let peaks = [
+        "power_peak_total_kw",
+        "power_peak_pump_kw",
+        "power_peak_accumulator_kw",
+        "power_peak_telescoping_kw",
+        "power_peak_slewing_kw",
+    ];
+    for k in peaks {
+        let (x, y) = (s(&a.summary, k), s(&b.summary, k));
+        d.power_rel = d.power_rel.max((x - y).abs() / y.abs().max(1e-9));
+    }
+    d.acc_volume_l = (s(&a.summary, "accumulator_volume_min_l")
+        - s(&b.summary, "accumulator_volume_min_l"))
+    .abs();
+    d
+}

@@ -45,9 +45,10 @@ impl OrificeLaw {
     /// Transition pressure p_cr [Pa] for area `area` [m²].
     #[inline]
     pub fn p_crit(&self, area: f64, rho: f64, nu: f64) -> f64 {
-        let d_h = (4.0 * area / std::f64::consts::PI).sqrt();
-        let u = self.re_crit * nu / (self.cd * d_h);
-        let p_re = 0.5 * rho * u * u;
+        // p_cr,Re = ρ/2·(Re_cr·ν/(C_d·D_H))² with D_H² = 4A/π, without the square roots:
+        // ρ·Re_cr²·ν²·π/(8·C_d²·A)
+        let k = self.re_crit * nu / self.cd;
+        let p_re = rho * k * k * (std::f64::consts::PI / 8.0) / area;
         (p_re * p_re + self.p_floor * self.p_floor).sqrt()
     }
 
@@ -109,6 +110,23 @@ mod tests {
         // Seed-notes erratum: 0.01507 m³/s with C_d 0.7, 25 bar and 961.4 kg/m³ gives 2.99e-4 m²
         let a = law().area_for(0.015072, 25e5, 961.446);
         assert!((a - 2.99e-4).abs() < 0.01e-4, "{a}");
+    }
+
+    #[test]
+    fn transition_pressure_from_the_hydraulic_diameter() {
+        // thesis eq. 6.18, 6.22 written out: D_H = √(4A/π), u = Re·ν/(C_d·D_H), ρu²/2
+        let l = law();
+        for &(a, rho, nu) in &[
+            (1e-4, 870.0, 32e-6),
+            (2.84e-4, 900.0, 46e-6),
+            (1e-9, 860.0, 1e-5),
+        ] {
+            let d_h = (4.0f64 * a / std::f64::consts::PI).sqrt();
+            let u = 12.0 * nu / (0.7 * d_h);
+            let p_re: f64 = 0.5 * rho * u * u;
+            let expect = (p_re * p_re + 0.3e5f64 * 0.3e5).sqrt();
+            assert!((l.p_crit(a, rho, nu) / expect - 1.0).abs() < 1e-14);
+        }
     }
 
     #[test]

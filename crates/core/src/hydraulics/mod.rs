@@ -286,6 +286,9 @@ pub struct HydScratch {
     /// Mechanical power the fluid delivers to the actuators [W]: Σ p·dV/dt of moving chambers
     /// (= F·v of cylinders) plus T·ω of motors.
     pub work_power: f64,
+    /// The circuit's fluid law tabulated ([`crate::fluid::FluidTable`]), or `None` for the
+    /// exact law (`Options::fluid_law`).
+    pub table: Option<crate::fluid::FluidTable>,
 }
 
 /// Inputs of a circuit evaluation from outside the hydraulics.
@@ -428,6 +431,16 @@ impl Circuit {
             boundaries_ready: false,
             boundary_h_ready: false,
             h: vec![0.0; n],
+            table: None,
+        }
+    }
+
+    /// A scratch sized for this circuit that evaluates the fluid law from a table
+    /// ([`crate::fluid::FluidTable`]).
+    pub fn scratch_tabulated(&self) -> HydScratch {
+        HydScratch {
+            table: Some(crate::fluid::FluidTable::new(&self.fluid)),
+            ..self.scratch()
         }
     }
 
@@ -462,7 +475,10 @@ impl Circuit {
             };
             if let Some(p) = p {
                 s.p[i] = p;
-                let (rho, beta) = self.fluid.state(p);
+                let (rho, beta) = match &s.table {
+                    Some(t) => t.state(p),
+                    None => self.fluid.state(p),
+                };
                 s.rho[i] = rho;
                 s.beta[i] = beta;
                 if audit {

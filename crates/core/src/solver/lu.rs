@@ -16,6 +16,13 @@
 //!   zero diagonal of `U` as `solve_mut` does.
 //!
 //! No fused multiply-add anywhere: Rust does not contract `a * b + c`, neither does nalgebra.
+//!
+//! **Sparse substitution.** The plant's iteration matrix is sparse (three circuits coupled only
+//! through the mechanics; each node touches its neighbours), and so are its factors. After a
+//! factorisation the rows of the exactly non-zero entries of each column of `L` and `U` are
+//! listed once, and [`DenseLu::solve`] runs its `axpy` updates over those rows only. A skipped
+//! update would have added `c·0 = ±0`, which leaves every value unchanged except a `−0` turned
+//! into `+0`: the solution is bit-identical to nalgebra's up to the sign of exact zeros.
 
 /// An `n × n` LU factorisation `P·A = L·U` held in preallocated buffers.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -26,6 +33,16 @@ pub struct DenseLu {
     a: Vec<f64>,
     /// `piv[i]`: the row swapped with row `i` at elimination step `i` (`i` itself: no swap).
     piv: Vec<usize>,
+    /// Rows of the non-zero entries of column `i` of `L` (below the diagonal) at
+    /// `lnz[i·n..i·n + lcnt[i]]`, of `U` (above it) at `unz[i·n..i·n + ucnt[i]]`.
+    #[serde(default)]
+    lnz: Vec<u32>,
+    #[serde(default)]
+    lcnt: Vec<u32>,
+    #[serde(default)]
+    unz: Vec<u32>,
+    #[serde(default)]
+    ucnt: Vec<u32>,
 }
 
 impl DenseLu {
@@ -35,6 +52,10 @@ impl DenseLu {
             n,
             a: vec![0.0; n * n],
             piv: (0..n).collect(),
+            lnz: vec![0; n * n],
+            lcnt: vec![0; n],
+            unz: vec![0; n * n],
+            ucnt: vec![0; n],
         }
     }
 
@@ -109,6 +130,36 @@ impl DenseLu {
                 }
             }
         }
+        self.index_nonzeros();
+    }
+
+    /// Lists the rows of the non-zero entries of each column of `L` and `U` (module docs).
+    /// Sizes the lists after deserialisation of a state without them (allocating once).
+    fn index_nonzeros(&mut self) {
+        let n = self.n;
+        if self.lnz.len() != n * n || self.lcnt.len() != n {
+            self.lnz = vec![0; n * n];
+            self.unz = vec![0; n * n];
+            self.lcnt = vec![0; n];
+            self.ucnt = vec![0; n];
+        }
+        for i in 0..n {
+            let col = &self.a[i * n..(i + 1) * n];
+            let (mut nl, mut nu) = (0, 0);
+            for (r, &v) in col.iter().enumerate() {
+                if v != 0.0 {
+                    if r > i {
+                        self.lnz[i * n + nl] = r as u32;
+                        nl += 1;
+                    } else if r < i {
+                        self.unz[i * n + nu] = r as u32;
+                        nu += 1;
+                    }
+                }
+            }
+            self.lcnt[i] = nl as u32;
+            self.ucnt[i] = nu as u32;
+        }
     }
 
     /// Solves `A·x = b` in place with the factors (nalgebra's `LU::solve_mut`). Returns `false`
@@ -129,12 +180,18 @@ impl DenseLu {
                 b.swap(i, p);
             }
         }
-        // unit lower triangle (nalgebra divides by the unit diagonal: exact, omitted)
+        if self.lcnt.len() != n {
+            // factors restored without their index (an old snapshot): the dense substitution
+            return solve_dense(a, n, b);
+        }
+        // unit lower triangle (nalgebra divides by the unit diagonal: exact, omitted), over
+        // the non-zero entries of each column
         for i in 0..n - 1 {
             let c = -b[i];
-            let (_, below) = b.split_at_mut(i + 1);
-            for (y, l) in below.iter_mut().zip(&a[i * n + i + 1..(i + 1) * n]) {
-                *y += c * l;
+            let col = &a[i * n..(i + 1) * n];
+            for &r in &self.lnz[i * n..i * n + self.lcnt[i] as usize] {
+                let r = r as usize;
+                b[r] += c * col[r];
             }
         }
         // upper triangle, backwards
@@ -146,10 +203,36 @@ impl DenseLu {
             let coeff = b[i] / diag;
             b[i] = coeff;
             let c = -coeff;
-            for (y, u) in b[..i].iter_mut().zip(&a[i * n..i * n + i]) {
-                *y += c * u;
+            let col = &a[i * n..(i + 1) * n];
+            for &r in &self.unz[i * n..i * n + self.ucnt[i] as usize] {
+                let r = r as usize;
+                b[r] += c * col[r];
             }
         }
         true
     }
+}
+
+/// The dense substitution of nalgebra's `LU::solve_mut` (rows already permuted).
+fn solve_dense(a: &[f64], n: usize, b: &mut [f64]) -> bool {
+    for i in 0..n - 1 {
+        let c = -b[i];
+        let (_, below) = b.split_at_mut(i + 1);
+        for (y, l) in below.iter_mut().zip(&a[i * n + i + 1..(i + 1) * n]) {
+            *y += c * l;
+        }
+    }
+    for i in (0..n).rev() {
+        let diag = a[i + i * n];
+        if diag == 0.0 {
+            return false;
+        }
+        let coeff = b[i] / diag;
+        b[i] = coeff;
+        let c = -coeff;
+        for (y, u) in b[..i].iter_mut().zip(&a[i * n..i * n + i]) {
+            *y += c * u;
+        }
+    }
+    true
 }

@@ -132,6 +132,7 @@ pub fn compile(sc: &Scenario, gw: &Gangway) -> Result<Model, Error> {
                 max_iter: 6,
                 rtol: 1e-6,
             },
+            fluid_law: Default::default(),
         },
         mode: sc.mode,
         gravity: gw.gravity,
