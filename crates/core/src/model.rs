@@ -61,11 +61,14 @@ pub struct Options {
 /// How the fluid law (`crate::fluid`) is evaluated in the circuits.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub enum FluidLaw {
-    /// The closed form (one `exp` and one `powf` per node and evaluation).
+    /// The closed form (one `exp` and one `powf` per node and evaluation): the default.
+    #[default]
     Exact,
     /// The cubic Hermite table [`crate::fluid::FluidTable`] (ρ within 1e-9, β within 2e-6 of
-    /// the closed form; the exact law below 3 bar absolute and above 600 bar).
-    #[default]
+    /// the closed form; the exact law below 3 bar absolute and above 600 bar), 6 % fewer
+    /// instructions on 13100. Not the default: its round-off-level differences lead the
+    /// 3-hour sea state into a Newton failure at 8406 s that the exact law passes
+    /// (`docs/integration.md` §Speed).
     Tabulated,
 }
 

@@ -1,19 +1,18 @@
-//! Accuracy guards of the speed work (issue 14): the default scheme (1 ms BDF2 with the
-//! tabulated fluid law, `docs/integration.md` §Speed) against the previous scheme (the same
-//! with the exact fluid law, whose logs are byte-identical to the previous release's) on
-//! quayside test 13100, the 6-DOF offshore run and 30 minutes of the sea state: tip position
-//! within 1 mm, every pressure within 0.5 bar, tip-error rms and maximum within 1 %, peak
-//! powers within 1 %, least accumulator volume within 0.1 l.
+//! Accuracy guards of the speed work (issue 14): the tabulated fluid law (`FluidLaw::Tabulated`,
+//! `docs/integration.md` §Speed) against the default exact law (the 1 ms BDF2 results of the
+//! previous release) on quayside test 13100, the 6-DOF offshore run and 30 minutes of the sea
+//! state: tip position within 1 mm, every pressure within 0.5 bar, tip-error rms and maximum
+//! within 1 %, peak powers within 1 %, least accumulator volume within 0.1 l.
 
 use gw_core::model::FluidLaw;
 use gw_core::Model;
 
 fn guard(name: &str, m: Model) {
-    assert_eq!(m.opt.fluid_law, FluidLaw::Tabulated, "the default");
-    let mut exact = m.clone();
-    exact.opt.fluid_law = FluidLaw::Exact;
-    let new = gw_verify::logged(&m);
-    let old = gw_verify::logged(&exact);
+    assert_eq!(m.opt.fluid_law, FluidLaw::Exact, "the default");
+    let mut table = m.clone();
+    table.opt.fluid_law = FluidLaw::Tabulated;
+    let new = gw_verify::logged(&table);
+    let old = gw_verify::logged(&m);
     let d = gw_verify::diff(&new, &old);
     eprintln!("{name}: {d:?}");
     assert!(d.tip < 1e-3, "{name}: tip {} m", d.tip);
