@@ -10,13 +10,17 @@
 //! gangway scenario check <FILE>                           # validate a scenario or parameter file
 //! gangway tests                                           # list the quayside test ids
 //! gangway params                                          # print the built-in parameter file
+//! gangway fmu build [--scenario FILE] [--out FILE.fmu]     # the FMI 3.0 co-simulation FMU
 //! ```
 //!
 //! Exit codes: 0 success, 1 the simulation failed (numerical trouble, reported with time and
 //! signal), 2 bad input (file, key or line named) or output error.
 
 mod compare;
+mod fmu;
+mod outdir;
 mod run;
+mod testbench;
 
 use clap::{Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
@@ -71,6 +75,13 @@ struct RunOpts {
     /// (repeatable; same checks as a file).
     #[arg(long = "set", value_name = "KEY=VALUE")]
     set: Vec<String>,
+    /// Replace an --out directory that already holds a run (as a whole; the default
+    /// out/<name> folders are replaced without it).
+    #[arg(long)]
+    force: bool,
+    /// Write a log estimated above 4 GB.
+    #[arg(long)]
+    allow_large_output: bool,
 }
 
 #[derive(Subcommand)]
@@ -114,6 +125,12 @@ enum Cmd {
         /// No progress bar and no summary on the terminal.
         #[arg(long, short)]
         quiet: bool,
+        /// Replace an output directory that already holds a run (as a whole).
+        #[arg(long)]
+        force: bool,
+        /// Write a log estimated above 4 GB.
+        #[arg(long)]
+        allow_large_output: bool,
     },
     /// Render the figures and the HTML report of a run directory (again).
     Report {
@@ -145,6 +162,15 @@ enum Cmd {
         #[arg(long, short)]
         quiet: bool,
     },
+    /// The real-time test bench: the App. A MRU driver, the virtual plant, their reference
+    /// clients, MRU telegrams (docs/testbench.md).
+    Testbench {
+        #[command(subcommand)]
+        cmd: testbench::Cmd,
+        /// No messages on the terminal.
+        #[arg(long, short, global = true)]
+        quiet: bool,
+    },
     /// Scenario and parameter file tools.
     Scenario {
         #[command(subcommand)]
@@ -154,6 +180,11 @@ enum Cmd {
     Tests,
     /// Print the built-in gangway parameter file (a starting point for your own).
     Params,
+    /// FMI 3.0 co-simulation FMU (docs/fmu.md).
+    Fmu {
+        #[command(subcommand)]
+        cmd: fmu::FmuCmd,
+    },
 }
 
 #[derive(Subcommand)]
@@ -167,6 +198,7 @@ enum ScenarioCmd {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    outdir::install_signal_cleanup();
     let res = match cli.cmd {
         Cmd::Quayside { test_id, amc, opts } => gw_scenario::quayside::scenario(&test_id)
             .map_err(run::Failure::Input)
@@ -201,6 +233,7 @@ fn main() -> ExitCode {
                 run::execute(sc, &out, &options(&opts))
             }),
         Cmd::Report { dir, quiet } => compare::report(&dir, quiet),
+        Cmd::Testbench { cmd, quiet } => testbench::execute(cmd, quiet),
         Cmd::Compare {
             dirs,
             out,
@@ -221,6 +254,10 @@ fn main() -> ExitCode {
                             plots: true,
                             quiet,
                             snapshot: None,
+                            // `simulated/` belongs to the comparison: a new comparison
+                            // replaces it (as a whole)
+                            force: true,
+                            allow_large_output: false,
                         },
                         o,
                     )
@@ -237,6 +274,8 @@ fn main() -> ExitCode {
             format,
             no_plots,
             quiet,
+            force,
+            allow_large_output,
         } => run::resume(
             &file,
             out.as_deref(),
@@ -245,6 +284,8 @@ fn main() -> ExitCode {
                 plots: !no_plots,
                 quiet,
                 snapshot: None,
+                force: force || out.is_none(),
+                allow_large_output,
             },
         ),
         Cmd::Scenario {
@@ -264,6 +305,7 @@ fn main() -> ExitCode {
             run::say("(crane hook mode tests carry a 1000 kg hook load, heave tests 500 kg)");
             Ok(())
         }
+        Cmd::Fmu { cmd } => fmu::run(cmd),
         Cmd::Params => {
             run::say(gw_scenario::BUILTIN_PARAMS.trim_end_matches('\n'));
             Ok(())
@@ -296,6 +338,10 @@ fn options(o: &RunOpts) -> run::Options {
         plots: !o.no_plots,
         quiet: o.quiet,
         snapshot: o.snapshot_at.zip(o.snapshot_file.clone()),
+        // the default out/<name> folder is the tool's own: a rerun replaces it as a whole;
+        // a folder the user names is replaced only with --force
+        force: o.force || o.out.is_none(),
+        allow_large_output: o.allow_large_output,
     }
 }
 

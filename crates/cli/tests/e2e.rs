@@ -260,8 +260,10 @@ fn quayside_case(id: &'static str, plots: bool) {
     } else {
         assert!(!plot_dir.exists(), "{id}: --no-plots still wrote plots");
     }
-    assert!(
-        entries(&out).iter().all(|e| !e.starts_with(".staging")),
+    // the staging directory (beside the output, `.<id>.staging-<pid>`) and its lock are gone
+    assert_eq!(
+        entries(tmp.path()),
+        vec![id.to_string()],
         "{id}: staging directory left behind"
     );
 
@@ -558,10 +560,16 @@ fn runs_are_deterministic() {
     assert!(la.len() > 1000);
     assert!(la == lb, "two runs of 21100 wrote different log.csv");
     assert_eq!(without_timing(summary(&a)), without_timing(summary(&b)));
-    assert_eq!(
-        std::fs::read(a.join("meta.json")).unwrap(),
-        std::fs::read(b.join("meta.json")).unwrap()
-    );
+    // meta.json: identical but for the provenance of the invocation (its command line, with
+    // the --out argument, and its start time)
+    let meta = |d: &Path| {
+        let mut v: Value =
+            serde_json::from_str(&std::fs::read_to_string(d.join("meta.json")).unwrap()).unwrap();
+        let o = v.as_object_mut().unwrap();
+        assert!(o.remove("command_line").is_some() && o.remove("start_time_utc").is_some());
+        v
+    };
+    assert_eq!(meta(&a), meta(&b));
 }
 
 #[test]
@@ -1061,13 +1069,14 @@ fn defects() -> Vec<Defect> {
             hint: "ms",
         },
         Defect {
+            // the step the scenario chose is blamed, at its line, naming the scan time
             what: "scan time not a multiple of the step",
             scenario: edit(s, "step", Some("step = { value = 2, unit = \"ms\" }")),
             params: None,
-            file: "builtin:kenz_eh16_26.toml",
-            line: line_no(&gw, "[controller]", "scan_time"),
-            key: "controller.scan_time",
-            hint: "multiple",
+            file: "bad.toml",
+            line: line_no(s, "[simulation]", "step"),
+            key: "simulation.step",
+            hint: "scan time",
         },
         Defect {
             what: "parameter file that does not exist",
