@@ -20,7 +20,11 @@ TIMEFORMAT='%R %U %S'
 # one timed run: prints "wall_ms cpu_ms"
 timed() {
   local t
-  t=$( { time "$@" >/dev/null 2>&1; } 2>&1 | tail -1)
+  if ! t=$( { time "$@" >/dev/null 2>&1; } 2>&1 ); then
+    echo "bench_cli.sh: failed: $*" >&2
+    return 1
+  fi
+  t=$(printf '%s\n' "$t" | tail -1)
   awk -v t="$t" 'BEGIN { split(t, a, " "); printf "%d %d\n", a[1] * 1000, (a[2] + a[3]) * 1000 }'
 }
 
@@ -30,11 +34,12 @@ bench() { # name simulated_s args...
   local name=$1 sim=$2
   shift 2
   local w=() c=() bw=() bc=()
+  # a fresh output folder per run: an existing named --out folder is refused without --force
   for i in $(seq 1 "$runs"); do
-    read -r wm cm < <(timed $pin "$bin" "$@" --out "$out/n$i" --quiet --no-plots)
+    read -r wm cm < <(timed $pin "$bin" "$@" --out "$(mktemp -u -p "$out")" --quiet --no-plots)
     w+=("$wm"); c+=("$cm")
     if [ -n "$base" ]; then
-      read -r wm cm < <(timed $pin "$base" "$@" --out "$out/b$i" --quiet --no-plots)
+      read -r wm cm < <(timed $pin "$base" "$@" --out "$(mktemp -u -p "$out")" --quiet --no-plots)
       bw+=("$wm"); bc+=("$cm")
     fi
   done

@@ -231,8 +231,8 @@ fn failing_steps_cost_at_most_the_bound() {
 #[test]
 fn bound_for_the_plant() {
     let opt = opts();
-    assert_eq!(max_rhs_per_step(33, &opt), 3421);
-    assert_eq!(max_rhs_per_step(1, &opt), 1 + 5 * (2 + 5 + 15 * 11));
+    assert_eq!(max_rhs_per_step(33, &opt), 25_309);
+    assert_eq!(max_rhs_per_step(1, &opt), 1 + 37 * (2 + 5 + 15 * 11));
     assert_eq!(
         max_rhs_per_step(
             usize::MAX,
@@ -294,8 +294,9 @@ fn script_solve(calls: &mut Vec<Call>, n: usize, m: u32, gh: f64, converge: bool
 }
 
 /// Scripts the most expensive step: an input jump, a BDF2 solve that fails after every
-/// iteration, three fallback sub-steps converging on their last iteration and a fourth that
-/// converges or not; checks that it costs exactly `max_rhs_per_step` and allocates nothing.
+/// iteration, three of the four fallback sub-steps converging on their last iteration and the
+/// fourth failing, then 31 of the 32 sub-steps converging on their last iteration and the last
+/// one converging or not; checks that it costs exactly `max_rhs_per_step` and allocates nothing.
 fn worst_case(n: usize, m: u32, last_converges: bool) {
     let opt = NewtonOptions {
         max_iter: m,
@@ -313,11 +314,19 @@ fn worst_case(n: usize, m: u32, last_converges: bool) {
     let mut calls = vec![Call::Zero];
     script_solve(&mut calls, n, m, 2.0 / 3.0 * h, false);
     for k in 0..4 {
-        script_solve(&mut calls, n, m, h / 4.0, k < 3 || last_converges);
+        script_solve(&mut calls, n, m, h / 4.0, k < 3);
+    }
+    // the 32 sub-steps start again from x = 0
+    let restart = calls.len();
+    for k in 0..32 {
+        script_solve(&mut calls, n, m, h / 32.0, k < 31 || last_converges);
     }
     let mut next = 0;
     let mut c = vec![0.0; n]; // x = x_prev = 0: the BDF2 constant and predictor are 0
     let mut f = |_t: f64, y: &[f64], d: &mut [f64]| {
+        if next == restart {
+            c.fill(0.0);
+        }
         match calls[next] {
             Call::Zero => d.fill(0.0),
             Call::Res { target, gh, record } => {
@@ -339,9 +348,10 @@ fn worst_case(n: usize, m: u32, last_converges: bool) {
     assert_eq!(e, 0);
     assert_eq!(r.is_ok(), last_converges);
     assert_eq!(st.stats.fallbacks - before.fallbacks, 1);
+    assert_eq!(st.stats.deep_fallbacks - before.deep_fallbacks, 1);
     assert_eq!(
         st.stats.jacobians - before.jacobians,
-        5 * (1 + 3 * u64::from(m))
+        37 * (1 + 3 * u64::from(m))
     );
 }
 

@@ -10,8 +10,10 @@
 //! Newton: `G(y) = y − Σ α_i x_{n−i} − γh·f(t_{n+1}, y) = 0` with iteration matrix
 //! `I − γh·J`. The Jacobian is refreshed only when an iteration fails to contract, so most
 //! steps cost 1-3 right-hand-side evaluations and back-substitutions. A step whose Newton
-//! iteration fails even with a fresh Jacobian is redone as four backward-Euler sub-steps; if that
-//! fails too the step reports which state did not converge. Everything (history, Jacobian and
+//! iteration fails even with a fresh Jacobian is redone as four backward-Euler sub-steps, and if
+//! one of those fails, as 32 ([`FALLBACK_SUBSTEPS`]; the 32 rescue a cavitating node whose
+//! collapsing gas fraction folds the implicit equation, docs/integration.md §"Newton
+//! robustness"); if that fails too the step reports which state did not converge. Everything (history, Jacobian and
 //! its factors) lives in [`SolverState`], so a restored snapshot (clone or serde) continues
 //! bit-identically.
 //!
@@ -50,16 +52,19 @@
 //!     `n + 10` each;
 //!   - together `S = (n + 1) + M + 3M(n + 10)`;
 //! * a step: one extra evaluation for an input jump (`inputs_changed` with history), the BDF2 (or
-//!   backward-Euler) solve, and if it fails four backward-Euler sub-steps of one solve each:
+//!   backward-Euler) solve, and if it fails four backward-Euler sub-steps of one solve each,
+//!   and if one of those fails 32 more:
 //!
-//!   `max_rhs_per_step = 1 + 5·S = 1 + 5·((n + 1) + M + 3M(n + 10))`.
+//!   `max_rhs_per_step = 1 + 37·S = 1 + 37·((n + 1) + M + 3M(n + 10))`.
 //!
 //! For the plant (n = 33) with `max_iter = 5`: `S = 34 + 5 + 15·43 = 684`, bound
-//! **3421 evaluations** (with up to `5·(1 + 3M) = 80` factorisations and `5·4M = 100` LU
-//! solves), against two evaluations for a typical step. Every loop is bounded by `M`, 8 or 4, so
-//! there is no unbounded path. The bound is attained (for `M ≥ 1`): when every solve uses all its
-//! iterations, each line search accepts only its eighth trial, the first three sub-steps
-//! converge at their last iteration and the fourth fails (`crates/core/tests/solver_step.rs`
+//! **25 309 evaluations** (with up to `37·(1 + 3M) = 592` factorisations and `37·4M = 740` LU
+//! solves), against two evaluations for a typical step; a step that needs only the four
+//! sub-steps costs at most `1 + 5·S = 3421`. Every loop is bounded by `M`, 8, 4 or 32, so there
+//! is no unbounded path. The bound is attained (for `M ≥ 1`): when every solve uses all its
+//! iterations, each line search accepts only its eighth trial, the first three of the four
+//! sub-steps converge at their last iteration and the fourth fails, then the first 31 of the 32
+//! converge at their last iteration and the last fails (`crates/core/tests/solver_step.rs`
 //! scripts exactly this).
 
 use serde::{Deserialize, Serialize};
@@ -106,6 +111,9 @@ pub struct SolverStats {
     pub jacobians: u64,
     /// Steps redone with backward-Euler sub-steps.
     pub fallbacks: u64,
+    /// Of those, the steps whose four sub-steps failed and that were redone with
+    /// `FALLBACK_SUBSTEPS[1]` (32).
+    pub deep_fallbacks: u64,
 }
 
 /// Scratch vectors of one step, each of length `n`: written before being read on every path,
@@ -221,8 +229,9 @@ impl SolverState {
 }
 
 /// The exact upper bound of right-hand-side evaluations one [`step`] with `n` unknowns can cost
-/// (counted in [`SolverStats::rhs_evals`]): `1 + 5·((n + 1) + M + 3M(n + 10))` with
-/// `M = opt.max_iter`; derivation in the module docs. 3421 for `n = 33`, `max_iter = 5`.
+/// (counted in [`SolverStats::rhs_evals`]): `1 + 37·((n + 1) + M + 3M(n + 10))` with
+/// `M = opt.max_iter` (37 solves: the step's own, 4 and 32 sub-steps); derivation in the module
+/// docs. 25 309 for `n = 33`, `max_iter = 5`.
 /// Saturates instead of overflowing.
 pub fn max_rhs_per_step(n: usize, opt: &NewtonOptions) -> u64 {
     let n = n as u64;
@@ -230,7 +239,8 @@ pub fn max_rhs_per_step(n: usize, opt: &NewtonOptions) -> u64 {
     let jac = n.saturating_add(1);
     let stage2 = m.saturating_mul(3).saturating_mul(n.saturating_add(10));
     let solve = jac.saturating_add(m).saturating_add(stage2);
-    solve.saturating_mul(5).saturating_add(1)
+    let solves = 1 + FALLBACK_SUBSTEPS.iter().map(|k| u64::from(*k)).sum::<u64>();
+    solve.saturating_mul(solves).saturating_add(1)
 }
 
 fn wrms(d: &[f64], y: &[f64], atol: &[f64], rtol: f64) -> (f64, usize) {
@@ -246,6 +256,11 @@ fn wrms(d: &[f64], y: &[f64], atol: &[f64], rtol: f64) -> (f64, usize) {
     }
     ((s / d.len() as f64).sqrt(), worst.1)
 }
+
+/// Backward-Euler sub-steps of a failed step [-]: four, then, if one of those fails, 32
+/// (docs/integration.md §"Newton robustness": a collapsing gas fraction at a cavitating node
+/// folds the implicit equation at the step's γh; a 32 times shorter step removes the fold).
+pub const FALLBACK_SUBSTEPS: [u32; 2] = [4, 32];
 
 /// One implicit solve `y − c − γh·f(t1, y) = 0` starting from `y` (predictor in place).
 ///
@@ -469,19 +484,29 @@ pub fn step(
             Ok(())
         }
         Err(_) => {
-            // fallback: four backward-Euler sub-steps
+            // fallback: backward-Euler sub-steps, four, and if one of them fails
+            // FALLBACK_SUBSTEPS[1] from the start
             st.stats.fallbacks += 1;
-            let hs = h / 4.0;
             let mut ys = std::mem::take(&mut st.work.ys);
-            ys.copy_from_slice(x);
             let mut out = Ok(());
-            for k in 0..4 {
-                c.copy_from_slice(&ys);
-                st.lu_valid = false;
-                let ts = t + hs * (k + 1) as f64;
-                if let Err(e) = newton(f, ts, hs, &c, st, &mut ys, atol, opt) {
-                    out = Err(e);
+            for subs in FALLBACK_SUBSTEPS {
+                let hs = h / subs as f64;
+                ys.copy_from_slice(x);
+                out = Ok(());
+                for k in 0..subs {
+                    c.copy_from_slice(&ys);
+                    st.lu_valid = false;
+                    let ts = t + hs * (k + 1) as f64;
+                    if let Err(e) = newton(f, ts, hs, &c, st, &mut ys, atol, opt) {
+                        out = Err(e);
+                        break;
+                    }
+                }
+                if out.is_ok() {
                     break;
+                }
+                if subs == FALLBACK_SUBSTEPS[0] {
+                    st.stats.deep_fallbacks += 1;
                 }
             }
             if out.is_ok() {
