@@ -349,6 +349,8 @@ mod tests {
     }
 
     #[test]
+    // the tie literals below are exact binary values written in full on purpose
+    #[allow(clippy::excessive_precision)]
     fn ryu_layout_equals_rust_formatting() {
         // a deterministic stream of bit patterns (SplitMix64) over the whole f64 range, plus
         // values of the log's typical sizes and the range edges
