@@ -74,3 +74,39 @@ fn the_32_sub_steps_carry_the_run_across_the_cavitation_event() {
         "comp_out at {p} Pa"
     );
 }
+
+/// A bang-bang external controller (luffing set point ±100 % by the sign of the angle error,
+/// switching every scan once at the target) slams the luffing valve open and shut; the
+/// meter-out side cavitates at each reversal. Before the 32 sub-steps this failed at
+/// t = 1.142 s (`comp_out` NaN); now the run goes on, and the angle is held near the target
+/// (within the travel of a few scans at full speed).
+#[test]
+fn a_bang_bang_external_controller_does_not_break_the_iteration() {
+    let m = gw_verify::quayside_model("13100", |sc| sc.duration = 12.0);
+    let mut d = Data::new(&m).expect("settled");
+    let target = 3f64.to_radians();
+    let scans = (m.opt.duration / m.scan_time()).floor() as usize;
+    let mut last = 0.0;
+    for k in 0..scans {
+        let s = gw_core::step::sensors(&m, &mut d);
+        let sp = if target > s.luff { 1.0 } else { -1.0 };
+        if let Err(e) = gw_core::step_scan(
+            &m,
+            &mut d,
+            Some(gw_core::control::SetPoints {
+                luff: sp,
+                tls: 0.0,
+                slew: 0.0,
+            }),
+        ) {
+            panic!("scan {k}: {e}");
+        }
+        last = s.luff;
+    }
+    assert!(
+        (last - target).abs() < 1f64.to_radians(),
+        "luffing angle {:.3}° against the 3° target",
+        last.to_degrees()
+    );
+    assert!(d.solver.stats.fallbacks > 0, "the reversals need the fallback");
+}
