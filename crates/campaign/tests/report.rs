@@ -5,37 +5,16 @@
 mod common;
 
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 use common::{campaign, row};
 use gw_campaign::{assemble, engine, expand, RunRow};
 
 fn chromium() -> Option<PathBuf> {
-    let p = std::env::var_os("CHROMIUM")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from("/usr/bin/chromium"));
-    p.exists().then_some(p)
+    gw_report::chromium::find()
 }
 
 fn headless(chrome: &Path, profile: &Path, extra: &[&str], url: &str) -> std::process::Output {
-    Command::new(chrome)
-        .args([
-            "--headless",
-            "--no-sandbox",
-            "--disable-gpu",
-            "--disable-background-networking",
-            "--disable-component-update",
-            "--disable-sync",
-            "--no-first-run",
-            "--disable-dev-shm-usage",
-            "--enable-logging=stderr",
-            "--v=0",
-        ])
-        .arg(format!("--user-data-dir={}", profile.display()))
-        .args(extra)
-        .arg(url)
-        .output()
-        .expect("chromium runs")
+    gw_report::chromium::headless(chrome, profile, extra, url).expect("chromium runs")
 }
 
 /// Two weeks of 3-hourly records, Hs rising and falling, directions turning.

@@ -26,6 +26,7 @@
 
 mod analysis;
 pub mod axis;
+pub mod chromium;
 pub mod compare;
 pub mod html;
 pub mod metrics;
@@ -35,6 +36,10 @@ pub mod run;
 pub mod signal;
 mod style;
 mod views;
+
+pub use style::PALETTE;
+/// The font family name the embedded DejaVu Sans is registered under by [`register_font`].
+pub const FONT_FAMILY: &str = plot::FAMILY;
 
 use std::path::{Path, PathBuf};
 

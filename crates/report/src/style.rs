@@ -22,8 +22,9 @@ pub(crate) const WARNING: RGBColor = RGBColor(240, 150, 0);
 /// Supervisor mode changes and automatic responses.
 pub(crate) const EVENT: RGBColor = RGBColor(90, 40, 160);
 
-/// The palette used for channels without a fixed colour and for compared runs.
-pub(crate) const PALETTE: [RGBColor; 12] = [
+/// The palette used for channels without a fixed colour and for compared runs, and by the
+/// campaign and study reports (`gw_report::PALETTE`).
+pub const PALETTE: [RGBColor; 12] = [
     BLUE, VERMILLION, GREEN, PURPLE, ORANGE, SKY, BLACK, WINE, OLIVE, INDIGO, TEAL, GREY,
 ];
 

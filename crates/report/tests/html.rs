@@ -3,40 +3,16 @@
 
 mod common;
 
-use std::path::PathBuf;
-use std::process::Command;
+use std::path::{Path, PathBuf};
 
 use common::{write_run, Spec};
 
 fn chromium() -> Option<PathBuf> {
-    let p = std::env::var_os("CHROMIUM")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from("/usr/bin/chromium"));
-    p.exists().then_some(p)
+    gw_report::chromium::find()
 }
 
-fn headless(
-    chrome: &PathBuf,
-    profile: &std::path::Path,
-    extra: &[&str],
-    url: &str,
-) -> std::process::Output {
-    Command::new(chrome)
-        .args([
-            "--headless",
-            "--no-sandbox",
-            "--disable-gpu",
-            "--disable-background-networking",
-            "--disable-component-update",
-            "--disable-sync",
-            "--no-first-run",
-            "--disable-dev-shm-usage",
-        ])
-        .arg(format!("--user-data-dir={}", profile.display()))
-        .args(extra)
-        .arg(url)
-        .output()
-        .expect("chromium runs")
+fn headless(chrome: &Path, profile: &Path, extra: &[&str], url: &str) -> std::process::Output {
+    gw_report::chromium::headless(chrome, profile, extra, url).expect("chromium runs")
 }
 
 #[test]

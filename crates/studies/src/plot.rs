@@ -10,11 +10,10 @@
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
-use std::sync::Once;
 
-/// DejaVu Sans, the run reports' embedded font (`crates/report/assets`, its licence there).
-static FONT: &[u8] = include_bytes!("../../report/assets/DejaVuSans.ttf");
-const FAMILY: &str = "sans-serif";
+/// DejaVu Sans, the run reports' embedded font (`crates/report/assets`, its licence there),
+/// registered by `gw_report::register_font`.
+const FAMILY: &str = gw_report::FONT_FAMILY;
 
 /// Figure width [px].
 pub const WIDTH: u32 = 1400;
@@ -24,30 +23,16 @@ const TITLE_BAND: u32 = 56;
 const LEGEND_WIDTH: u32 = 340;
 const LEGEND_ROW: i32 = 19;
 
-/// Palette (Okabe & Ito, then Tol's muted colours), as the run reports.
-pub const PALETTE: [RGBColor; 8] = [
-    RGBColor(0, 114, 178),
-    RGBColor(213, 94, 0),
-    RGBColor(0, 158, 115),
-    RGBColor(204, 121, 167),
-    RGBColor(230, 159, 0),
-    RGBColor(86, 180, 233),
-    RGBColor(0, 0, 0),
-    RGBColor(136, 34, 85),
-];
+/// The report palette (Okabe & Ito, then Tol's muted colours), shared with the run reports.
+pub use gw_report::PALETTE;
 /// Alarm red (limits, margins).
 pub const RED: RGBColor = RGBColor(200, 20, 30);
 /// Grey (references).
 pub const GREY: RGBColor = RGBColor(120, 120, 120);
 
 fn register_font() {
-    static ONCE: Once = Once::new();
-    ONCE.call_once(|| {
-        // the embedded font is a valid TrueType file; a failure would be a build defect
-        if plotters::style::register_font(FAMILY, FontStyle::Normal, FONT).is_err() {
-            panic!("embedded DejaVu Sans font could not be parsed");
-        }
-    });
+    // the embedded DejaVu Sans of the run reports, registered once per process
+    gw_report::register_font();
 }
 
 /// How a series is drawn.

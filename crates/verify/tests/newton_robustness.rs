@@ -108,5 +108,8 @@ fn a_bang_bang_external_controller_does_not_break_the_iteration() {
         "luffing angle {:.3}° against the 3° target",
         last.to_degrees()
     );
-    assert!(d.solver.stats.fallbacks > 0, "the reversals need the fallback");
+    assert!(
+        d.solver.stats.fallbacks > 0,
+        "the reversals need the fallback"
+    );
 }

@@ -9,23 +9,14 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 use crate::input::CampaignError;
 
 /// Font family (registered by `gw_report::register_font`).
-const FAMILY: &str = "sans-serif";
+const FAMILY: &str = gw_report::FONT_FAMILY;
 /// Figure width [px].
 pub const WIDTH: u32 = 1400;
 /// Figure height [px].
 pub const HEIGHT: u32 = 700;
 
-/// Okabe & Ito's colour-blind safe palette (as gw-report).
-pub const PALETTE: [RGBColor; 8] = [
-    RGBColor(0, 114, 178),
-    RGBColor(213, 94, 0),
-    RGBColor(0, 158, 115),
-    RGBColor(204, 121, 167),
-    RGBColor(230, 159, 0),
-    RGBColor(86, 180, 233),
-    RGBColor(240, 228, 66),
-    RGBColor(0, 0, 0),
-];
+/// The report palette (Okabe & Ito, then Tol's muted colours), shared with the run reports.
+pub use gw_report::PALETTE;
 /// Grey of the Hs-threshold comparison and of cells not simulated.
 pub const GREY: RGBColor = RGBColor(150, 150, 150);
 /// Dark red of failed simulations.

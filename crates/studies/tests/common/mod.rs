@@ -4,7 +4,6 @@
 #![allow(dead_code)] // each test binary uses a part
 
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 /// The repository's `scenarios/` directory.
 pub fn scenarios() -> PathBuf {
@@ -46,29 +45,12 @@ pub fn files(dir: &Path) -> Vec<(String, Vec<u8>)> {
 }
 
 fn chromium() -> Option<PathBuf> {
-    let p = std::env::var_os("CHROMIUM")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from("/usr/bin/chromium"));
-    p.exists().then_some(p)
+    gw_report::chromium::find()
 }
 
 fn headless(chrome: &Path, profile: &Path, extra: &[String], url: &str) -> std::process::Output {
-    Command::new(chrome)
-        .args([
-            "--headless",
-            "--no-sandbox",
-            "--disable-gpu",
-            "--disable-background-networking",
-            "--disable-component-update",
-            "--disable-sync",
-            "--no-first-run",
-            "--disable-dev-shm-usage",
-        ])
-        .arg(format!("--user-data-dir={}", profile.display()))
-        .args(extra)
-        .arg(url)
-        .output()
-        .expect("chromium runs")
+    let extra: Vec<&str> = extra.iter().map(String::as_str).collect();
+    gw_report::chromium::headless(chrome, profile, &extra, url).expect("chromium runs")
 }
 
 /// Renders `dir/report.html` in headless Chromium: the page loads nothing from outside (no
