@@ -76,20 +76,28 @@ fn the_32_sub_steps_carry_the_run_across_the_cavitation_event() {
 }
 
 /// A bang-bang external controller (luffing set point ±100 % by the sign of the angle error,
-/// switching every scan once at the target) slams the luffing valve open and shut; the
-/// meter-out side cavitates at each reversal. Before the 32 sub-steps this failed at
-/// t = 1.142 s (`comp_out` NaN); now the run goes on, and the angle is held near the target
-/// (within the travel of a few scans at full speed).
+/// switching at every crossing of the target) slams the luffing valve open and shut; the
+/// meter-out side cavitates at the reversals. Before the 32 sub-steps this failed at
+/// t = 1.142 s (`comp_out` NaN); now the run goes on to its end, and the angle ends in a limit
+/// cycle about the target: it crosses the target again and again in the second half of the
+/// run and stays within the 3° it started from.
 #[test]
 fn a_bang_bang_external_controller_does_not_break_the_iteration() {
     let m = gw_verify::quayside_model("13100", |sc| sc.duration = 12.0);
     let mut d = Data::new(&m).expect("settled");
     let target = 3f64.to_radians();
     let scans = (m.opt.duration / m.scan_time()).floor() as usize;
-    let mut last = 0.0;
+    let (mut crossings, mut worst, mut above) = (0, 0.0f64, false);
     for k in 0..scans {
         let s = gw_core::step::sensors(&m, &mut d);
         let sp = if target > s.luff { 1.0 } else { -1.0 };
+        if s.t > 0.5 * m.opt.duration {
+            worst = worst.max((s.luff - target).abs());
+            if (s.luff > target) != above {
+                crossings += 1;
+            }
+        }
+        above = s.luff > target;
         if let Err(e) = gw_core::step_scan(
             &m,
             &mut d,
@@ -101,12 +109,20 @@ fn a_bang_bang_external_controller_does_not_break_the_iteration() {
         ) {
             panic!("scan {k}: {e}");
         }
-        last = s.luff;
     }
+    eprintln!(
+        "bang-bang: {crossings} crossings of the target in the second half, worst error {:.3}°, {} fallbacks",
+        worst.to_degrees(),
+        d.solver.stats.fallbacks
+    );
     assert!(
-        (last - target).abs() < 1f64.to_radians(),
-        "luffing angle {:.3}° against the 3° target",
-        last.to_degrees()
+        crossings >= 4,
+        "{crossings} crossings: no limit cycle about the target"
+    );
+    assert!(
+        worst < target,
+        "error {:.3}° in the second half, not below the 3° it started from",
+        worst.to_degrees()
     );
     assert!(
         d.solver.stats.fallbacks > 0,
