@@ -84,20 +84,11 @@ fn report_renders_offline_without_script_errors() {
     }
     assert!(out.join("go_no_go.csv").exists() && out.join("results.parquet").exists());
     let html = std::fs::read_to_string(out.join("report.html")).unwrap();
-    let no_ns = html.replace("xmlns=\"http://www.w3.org/2000/svg\"", "");
-    for bad in [
-        "<script src",
-        "<link ",
-        "http://",
-        "https://",
-        "<img ",
-        "url(",
-    ] {
-        assert!(
-            !no_ns.contains(bad),
-            "the report refers to outside resources: {bad}"
-        );
-    }
+    let bad = gw_report::chromium::outside_references(&html);
+    assert!(
+        bad.is_empty(),
+        "the report refers to outside resources: {bad:?}"
+    );
     for want in [
         "Answers",
         "Operability over Hs",

@@ -41,3 +41,25 @@ pub fn headless(
         .arg(url)
         .output()
 }
+
+/// What in `html` would make a page load something from outside itself (a script, style,
+/// image or link to a file or the network): the offending patterns found, empty for a
+/// self-contained page. The SVG namespace declaration `xmlns="http://www.w3.org/2000/svg"`
+/// is a name, not a reference, and is ignored.
+pub fn outside_references(html: &str) -> Vec<&'static str> {
+    let text = html.replace("xmlns=\"http://www.w3.org/2000/svg\"", "");
+    [
+        "<script src",
+        "<link ",
+        "http://",
+        "https://",
+        "<img ",
+        "url(",
+        "src=\"http",
+        "href=\"http",
+        "src=\"file",
+    ]
+    .into_iter()
+    .filter(|bad| text.contains(bad))
+    .collect()
+}

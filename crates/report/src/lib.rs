@@ -37,6 +37,7 @@ pub mod signal;
 mod style;
 mod views;
 
+pub use plot::wrap as wrap_words;
 pub use style::PALETTE;
 /// The font family name the embedded DejaVu Sans is registered under by [`register_font`].
 pub const FONT_FAMILY: &str = plot::FAMILY;

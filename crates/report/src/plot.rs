@@ -509,8 +509,10 @@ fn draw_legend<DB: DrawingBackend>(
     Ok(())
 }
 
-/// Word-wraps `text` to lines of at most about `width` characters.
-fn wrap(text: &str, width: usize) -> Vec<String> {
+/// Word-wraps `text` at spaces to lines of at most `width` characters (a longer word stands
+/// alone on its line); an empty text is one empty line. Used by the run, campaign and study
+/// figures' legends.
+pub fn wrap(text: &str, width: usize) -> Vec<String> {
     let mut lines = Vec::new();
     let mut cur = String::new();
     for word in text.split(' ') {

@@ -29,20 +29,11 @@ fn report_is_self_contained_and_its_script_runs_without_errors() {
     let out = gw_report::render_run(&run, &[gw_report::Format::Png]).unwrap();
     let html = std::fs::read_to_string(&out.report).unwrap();
     // Self-contained: no external scripts, styles or images.
-    let no_ns = html.replace("xmlns=\"http://www.w3.org/2000/svg\"", "");
-    for bad in [
-        "<script src",
-        "<link ",
-        "http://",
-        "https://",
-        "<img ",
-        "url(",
-    ] {
-        assert!(
-            !no_ns.contains(bad),
-            "report refers to outside resources: {bad}"
-        );
-    }
+    let bad = gw_report::chromium::outside_references(&html);
+    assert!(
+        bad.is_empty(),
+        "report refers to outside resources: {bad:?}"
+    );
     for want in [
         "<svg",
         "anim-data",

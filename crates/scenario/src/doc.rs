@@ -23,6 +23,23 @@ pub struct FileError {
     pub message: String,
 }
 
+impl FileError {
+    /// An error at `line` (1-based, 0 when unknown) and `key` of `file`.
+    pub fn new(
+        file: impl Into<String>,
+        line: usize,
+        key: impl Into<String>,
+        message: impl Into<String>,
+    ) -> Self {
+        FileError {
+            file: file.into(),
+            line,
+            key: key.into(),
+            message: message.into(),
+        }
+    }
+}
+
 /// A TOML value with its byte span.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Node {

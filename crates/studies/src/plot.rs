@@ -388,24 +388,6 @@ fn draw_panel<DB: DrawingBackend>(p: &Panel, area: &DrawingArea<DB, Shift>) -> R
     draw_legend(&legend, &entries, &p.notes)
 }
 
-fn wrap(text: &str, width: usize) -> Vec<String> {
-    let mut lines = Vec::new();
-    let mut cur = String::new();
-    for w in text.split(' ') {
-        if !cur.is_empty() && cur.chars().count() + 1 + w.chars().count() > width {
-            lines.push(std::mem::take(&mut cur));
-        }
-        if !cur.is_empty() {
-            cur.push(' ');
-        }
-        cur.push_str(w);
-    }
-    if !cur.is_empty() {
-        lines.push(cur);
-    }
-    lines
-}
-
 fn draw_legend<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     entries: &[(RGBColor, Kind, String)],
@@ -436,7 +418,7 @@ fn draw_legend<DB: DrawingBackend>(
                 c.stroke_width(3),
             ))?,
         }
-        for (k, line) in wrap(text, 36).iter().enumerate() {
+        for (k, line) in gw_report::wrap_words(text, 36).iter().enumerate() {
             if k > 0 {
                 y += LEGEND_ROW - 3;
             }
@@ -446,7 +428,7 @@ fn draw_legend<DB: DrawingBackend>(
     }
     y += 6;
     for n in notes {
-        for line in wrap(n, 42) {
+        for line in gw_report::wrap_words(n, 42) {
             if y + LEGEND_ROW > bottom {
                 return Ok(());
             }

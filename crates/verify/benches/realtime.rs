@@ -70,17 +70,7 @@ fn main() {
         m.opt.duration / wall
     );
     println!("per-step compute time [µs]:");
-    let mut lo = 0.0;
-    for (i, c) in hist.iter().enumerate() {
-        let hi = EDGES_US
-            .get(i)
-            .map_or("inf".to_string(), |e| format!("{e}"));
-        println!(
-            "  ({lo:>6} .. {hi:>6}] {c:>10}  {:>9.5} %",
-            100.0 * *c as f64 / n as f64
-        );
-        lo = EDGES_US.get(i).copied().unwrap_or(0.0);
-    }
+    print_bins(&EDGES_US, &hist, n, 6);
     println!(
         "  p50 {:.2}  p99 {:.2}  p99.9 {:.2}  p99.99 {:.2}  max {:.1}",
         q(0.5),
@@ -90,19 +80,29 @@ fn main() {
         sorted[sorted.len() - 1]
     );
     println!("right-hand-side evaluations per step:");
-    let mut lo = 0;
-    for (i, c) in rhs_hist.iter().enumerate() {
-        let hi = EDGES_RHS
-            .get(i)
-            .map_or("inf".to_string(), |e| format!("{e}"));
-        println!(
-            "  ({lo:>4} .. {hi:>4}] {c:>10}  {:>9.5} %",
-            100.0 * *c as f64 / n as f64
-        );
-        lo = EDGES_RHS.get(i).copied().unwrap_or(0);
-    }
+    print_bins(&EDGES_RHS, &rhs_hist, n, 4);
     println!(
         "  max {rhs_max} (bound solver::max_rhs_per_step = {} plus one per scan)",
         gw_core::solver::max_rhs_per_step(m.n_states, &m.opt.newton)
     );
+}
+
+/// Prints one line per bin `(lower .. upper]` with its count and share of the `n` steps; the
+/// bins are bounded by `edges` (the first from 0, the last open: "inf"); `width` characters
+/// for each bound.
+fn print_bins<T: std::fmt::Display + Default + Copy>(
+    edges: &[T],
+    counts: &[u64],
+    n: u64,
+    width: usize,
+) {
+    let mut lo = T::default();
+    for (i, c) in counts.iter().enumerate() {
+        let hi = edges.get(i).map_or("inf".to_string(), |e| format!("{e}"));
+        println!(
+            "  ({lo:>width$} .. {hi:>width$}] {c:>10}  {:>9.5} %",
+            100.0 * *c as f64 / n as f64
+        );
+        lo = edges.get(i).copied().unwrap_or_default();
+    }
 }

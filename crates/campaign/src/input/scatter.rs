@@ -36,21 +36,12 @@ pub struct Diagram {
     pub rows: Vec<Row>,
 }
 
-fn err(file: &str, line: usize, key: &str, message: impl Into<String>) -> FileError {
-    FileError {
-        file: file.into(),
-        line,
-        key: key.into(),
-        message: message.into(),
-    }
-}
-
 /// Reads a scatter diagram from `text` (named `file` in messages); `sectors` is the number of
 /// direction sectors of the campaign.
 pub fn read(text: &str, file: &str, sectors: Option<usize>) -> Result<Diagram, FileError> {
     let mut records = super::lines(text);
     let (hline, header) = records.next().ok_or_else(|| {
-        err(
+        FileError::new(
             file,
             0,
             "(file)",
@@ -74,19 +65,19 @@ pub fn read(text: &str, file: &str, sectors: Option<usize>) -> Result<Diagram, F
             }
             "direction" => 3,
             _ => {
-                return Err(err(
+                return Err(FileError::new(
                     file,
                     hline,
-                    cell,
+                    *cell,
                     "unknown column; expected hs [m], tp [s] or tz [s], occurrences or probability, and optionally direction [deg]",
                 ))
             }
         };
         if col[slot].is_some() {
-            return Err(err(
+            return Err(FileError::new(
                 file,
                 hline,
-                cell,
+                *cell,
                 "a second column of the same quantity",
             ));
         }
@@ -95,7 +86,7 @@ pub fn read(text: &str, file: &str, sectors: Option<usize>) -> Result<Diagram, F
     let need = |slot: usize, what: &str| {
         col[slot]
             .clone()
-            .ok_or_else(|| err(file, hline, what, format!("missing column `{what}`")))
+            .ok_or_else(|| FileError::new(file, hline, what, format!("missing column `{what}`")))
     };
     let (hs_i, hs_u) = need(0, "hs")?;
     let (p_i, p_u) = need(1, "tp or tz")?;
@@ -104,7 +95,7 @@ pub fn read(text: &str, file: &str, sectors: Option<usize>) -> Result<Diagram, F
         "" | "m" => 1.0,
         "cm" => 0.01,
         o => {
-            return Err(err(
+            return Err(FileError::new(
                 file,
                 hline,
                 "hs",
@@ -113,7 +104,7 @@ pub fn read(text: &str, file: &str, sectors: Option<usize>) -> Result<Diagram, F
         }
     };
     if !matches!(p_u.as_str(), "" | "s") {
-        return Err(err(
+        return Err(FileError::new(
             file,
             hline,
             if tz { "tz" } else { "tp" },
@@ -121,7 +112,7 @@ pub fn read(text: &str, file: &str, sectors: Option<usize>) -> Result<Diagram, F
         ));
     }
     if !matches!(w_u.as_str(), "" | "-") {
-        return Err(err(
+        return Err(FileError::new(
             file,
             hline,
             "occurrences",
@@ -135,7 +126,7 @@ pub fn read(text: &str, file: &str, sectors: Option<usize>) -> Result<Diagram, F
                 "" | "deg" => 1.0,
                 "rad" => 180.0 / std::f64::consts::PI,
                 o => {
-                    return Err(err(
+                    return Err(FileError::new(
                         file,
                         hline,
                         "direction",
@@ -144,7 +135,7 @@ pub fn read(text: &str, file: &str, sectors: Option<usize>) -> Result<Diagram, F
                 }
             };
             if sectors.is_none() {
-                return Err(err(
+                return Err(FileError::new(
                     file,
                     hline,
                     "direction",
@@ -168,7 +159,7 @@ pub fn read(text: &str, file: &str, sectors: Option<usize>) -> Result<Diagram, F
                 .ok()
                 .filter(|v| v.is_finite())
                 .ok_or_else(|| {
-                    err(
+                    FileError::new(
                         file,
                         line,
                         key,
@@ -180,10 +171,15 @@ pub fn read(text: &str, file: &str, sectors: Option<usize>) -> Result<Diagram, F
         let period = num(p_i, pname, "a number in s")?;
         let weight = num(w_i, wname, "a number ≥ 0")?;
         if hs <= 0.0 {
-            return Err(err(file, line, "hs", format!("{hs} m: expected Hs > 0")));
+            return Err(FileError::new(
+                file,
+                line,
+                "hs",
+                format!("{hs} m: expected Hs > 0"),
+            ));
         }
         if period <= 0.0 {
-            return Err(err(
+            return Err(FileError::new(
                 file,
                 line,
                 pname,
@@ -191,7 +187,7 @@ pub fn read(text: &str, file: &str, sectors: Option<usize>) -> Result<Diagram, F
             ));
         }
         if weight < 0.0 || (probability && weight > 1.0) {
-            return Err(err(
+            return Err(FileError::new(
                 file,
                 line,
                 wname,
@@ -213,7 +209,7 @@ pub fn read(text: &str, file: &str, sectors: Option<usize>) -> Result<Diagram, F
                 let w = 360.0 / n as f64;
                 let k = (v / w).round();
                 if (v - k * w).abs() > 1e-6 && (v - k * w - 360.0).abs() > 1e-6 {
-                    return Err(err(
+                    return Err(FileError::new(
                         file,
                         line,
                         "direction",
@@ -227,7 +223,7 @@ pub fn read(text: &str, file: &str, sectors: Option<usize>) -> Result<Diagram, F
             .iter()
             .find(|r| r.hs == hs && r.period == period && r.direction == direction)
         {
-            return Err(err(
+            return Err(FileError::new(
                 file,
                 line,
                 "hs",
@@ -249,7 +245,7 @@ pub fn read(text: &str, file: &str, sectors: Option<usize>) -> Result<Diagram, F
     }
     let total: f64 = rows.iter().map(|r| r.weight).sum();
     if rows.is_empty() || total <= 0.0 {
-        return Err(err(
+        return Err(FileError::new(
             file,
             hline,
             wname,
@@ -257,7 +253,7 @@ pub fn read(text: &str, file: &str, sectors: Option<usize>) -> Result<Diagram, F
         ));
     }
     if probability && (total - 1.0).abs() > PROBABILITY_SUM_TOLERANCE {
-        return Err(err(
+        return Err(FileError::new(
             file,
             hline,
             "probability",

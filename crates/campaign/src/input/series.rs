@@ -156,15 +156,6 @@ pub struct Records {
     pub rows: Vec<Record>,
 }
 
-fn err(file: &str, line: usize, key: &str, message: impl Into<String>) -> FileError {
-    FileError {
-        file: file.into(),
-        line,
-        key: key.into(),
-        message: message.into(),
-    }
-}
-
 /// Factor to SI of `unit` for quantity `q` (degrees stay degrees), or the accepted units.
 fn factor(q: Quantity, unit: &str) -> Result<f64, &'static str> {
     use Quantity::*;
@@ -198,7 +189,7 @@ pub fn read(
     let mut it = super::lines(text);
     let (hline, header) = it
         .next()
-        .ok_or_else(|| err(file, 0, "(file)", "the series is empty"))?;
+        .ok_or_else(|| FileError::new(file, 0, "(file)", "the series is empty"))?;
     let names: Vec<(String, String)> = header.iter().map(|h| gw_record::parse_header(h)).collect();
     // (quantity, index, factor)
     let mut found: Vec<(Quantity, &'static str, usize, f64)> = Vec::new();
@@ -208,7 +199,7 @@ pub fn read(
             .position(|(n, _)| n.eq_ignore_ascii_case(&c.header));
         let Some(i) = idx else {
             if c.required {
-                return Err(err(
+                return Err(FileError::new(
                     file,
                     hline,
                     &c.header,
@@ -229,7 +220,7 @@ pub fn read(
         let hu = &names[i].1;
         let unit = match (&c.unit, hu.is_empty()) {
             (Some(u), false) if u != hu => {
-                return Err(err(
+                return Err(FileError::new(
                     file,
                     hline,
                     &c.header,
@@ -240,7 +231,7 @@ pub fn read(
             (None, _) => hu.clone(),
         };
         let f = factor(c.quantity, &unit).map_err(|ok| {
-            err(
+            FileError::new(
                 file,
                 hline,
                 &c.header,
@@ -264,10 +255,10 @@ pub fn read(
                 .ok()
                 .filter(|v| v.is_finite())
                 .ok_or_else(|| {
-                    err(
+                    FileError::new(
                         file,
                         line,
-                        &header_of(i),
+                        header_of(i),
                         format!("`{t}` is not accepted (expected {what})"),
                     )
                 })?
@@ -278,10 +269,10 @@ pub fn read(
             let v = value(q, what)?;
             if let (Some(x), Some((_, _, i, _))) = (v, get(q)) {
                 if x <= 0.0 {
-                    return Err(err(
+                    return Err(FileError::new(
                         file,
                         line,
-                        &header_of(i),
+                        header_of(i),
                         format!("{x}: expected {what}"),
                     ));
                 }
@@ -290,8 +281,8 @@ pub fn read(
         };
         let (_, _, ti, _) = get(Quantity::Time).expect("time is required");
         let t_text = rec.get(ti).copied().unwrap_or("");
-        let time =
-            crate::time::parse_iso(t_text).map_err(|m| err(file, line, &header_of(ti), m))?;
+        let time = crate::time::parse_iso(t_text)
+            .map_err(|m| FileError::new(file, line, header_of(ti), m))?;
         let hs = positive(Quantity::Hs, "Hs > 0 in m")?.expect("hs is required");
         let tp = positive(Quantity::Tp, "Tp > 0 in s")?.expect("tp is required");
         let direction = value(Quantity::Direction, "a direction")?.map(|v| v.rem_euclid(360.0));
@@ -318,7 +309,7 @@ pub fn read(
             let dt = time - prev.time;
             let tname = header_of(ti);
             if dt == 0.0 {
-                return Err(err(
+                return Err(FileError::new(
                     file,
                     line,
                     &tname,
@@ -326,7 +317,7 @@ pub fn read(
                 ));
             }
             if dt < 0.0 {
-                return Err(err(
+                return Err(FileError::new(
                     file,
                     line,
                     &tname,
@@ -345,7 +336,7 @@ pub fn read(
                         s / 3600.0
                     )
                 };
-                return Err(err(file, line, &tname, what));
+                return Err(FileError::new(file, line, &tname, what));
             }
         }
         rows.push(Record {
@@ -359,7 +350,7 @@ pub fn read(
         });
     }
     if rows.len() < 2 {
-        return Err(err(
+        return Err(FileError::new(
             file,
             hline,
             "(file)",

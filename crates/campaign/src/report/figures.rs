@@ -208,29 +208,13 @@ fn draw_legend<DB: DrawingBackend>(
             area.draw(&Rectangle::new([(8, y - 8), (34, y + 8)], c.filled()))?;
         }
         let mut row = y;
-        for part in wrap(t, 30) {
+        for part in gw_report::wrap_words(t, 30) {
             area.draw_text(&part, &font(15), (46, row - 8))?;
             row += 19;
         }
         y = row + 8;
     }
     Ok(())
-}
-
-fn wrap(t: &str, n: usize) -> Vec<String> {
-    let mut out = vec![String::new()];
-    for w in t.split(' ') {
-        let last = out.last_mut().expect("one line at least");
-        if !last.is_empty() && last.chars().count() + w.chars().count() + 1 > n {
-            out.push(w.to_string());
-        } else {
-            if !last.is_empty() {
-                last.push(' ');
-            }
-            last.push_str(w);
-        }
-    }
-    out
 }
 
 fn tick(v: f64) -> String {

@@ -59,18 +59,11 @@ fn headless(chrome: &Path, profile: &Path, extra: &[String], url: &str) -> std::
 /// `GW_STUDIES_KEEP=<dir>` keeps the screenshot as `<dir>/<name>.png`.
 pub fn renders(dir: &Path, name: &str) {
     let html = std::fs::read_to_string(dir.join("report.html")).unwrap();
-    for bad in [
-        "src=\"http",
-        "href=\"http",
-        "src=\"file",
-        "<link ",
-        "<img src=\"",
-    ] {
-        assert!(
-            !html.contains(bad),
-            "{name}: the page is not self-contained ({bad})"
-        );
-    }
+    let bad = gw_report::chromium::outside_references(&html);
+    assert!(
+        bad.is_empty(),
+        "{name}: the page is not self-contained ({bad:?})"
+    );
     let Some(chrome) = chromium() else {
         eprintln!("SKIPPED: chromium not found (/usr/bin/chromium or $CHROMIUM); install it with `apt-get install -y chromium`");
         return;
